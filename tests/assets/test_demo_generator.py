@@ -167,6 +167,8 @@ def test_carrot_blade_angle_and_labels_follow_the_rule(carrot_demos):
     tool = load_tool("knife")
     rule = read_rule("carrot")
     carrot = load_target("carrot")
+    edge = tool.part(tool.human_strike)
+    rolls = []
     for demo in carrot_demos + [load_demo(n) for n in list_demos("carrot")]:
         k = contact_index(demo)
         R = Rotation.from_quat(demo.quaternion[k], scalar_first=True).as_matrix()
@@ -174,19 +176,31 @@ def test_carrot_blade_angle_and_labels_follow_the_rule(carrot_demos):
         # angle between the blade plane and the cut plane x = const (normal along the carrot axis x)
         angle = np.arccos(min(1.0, abs(blade_normal[0]) / np.linalg.norm(blade_normal)))
         assert angle == pytest.approx(demo.meta["blade_angle"], abs=1e-9)
-        assert 0.0 <= angle <= np.radians(45.0)
-        cut = angle < np.radians(15.0) and demo.meta["strike_speed"] >= rule["min_speed"]
+        # the swing heads across the carrot (+y within 3°) and the blade is rolled about its edge:
+        # the edge runs across the carrot, and the blade angle and d_tool are the roll
+        assert abs(demo.meta["heading"] - np.pi / 2) <= np.radians(3.0)
+        edge_direction = R @ np.cross(tool.blade_normal, edge.normal)
+        assert abs(edge_direction[0]) < np.sin(np.radians(3.0)) + 1e-12
+        roll = abs(demo.meta["roll"])
+        assert roll <= np.radians(60.0)
+        assert angle == pytest.approx(roll, abs=np.radians(3.0))
+        normal = R @ edge.normal
+        assert np.arccos(-normal[2]) == pytest.approx(roll, abs=1e-9) == pytest.approx(demo.meta["d_tool"], abs=1e-12)
+        cut = angle < rule["max_blade_angle"] and demo.meta["strike_speed"] >= rule["min_speed"]
         assert demo.effect == ("cut" if cut else "uncut")
         S = strike_points(demo, tool)
         assert S[k, 2] == pytest.approx(surface_top(carrot.vertices, carrot.surface, *S[k, :2]), abs=1e-12)
-        assert carrot.vertices[:, 0].min() < S[k, 0] < carrot.vertices[:, 0].max()
+        assert -0.060 <= S[k, 0] <= 0.005
+        rolls.append(demo.meta["roll"])
+    # both signs and the whole range of rolls occur
+    assert min(rolls) < -np.radians(40.0) and max(rolls) > np.radians(40.0)
 
 
 def test_observed_effect_at_the_thresholds():
     walnut, carrot = load_label_rule("walnut"), load_label_rule("carrot")
     assert [observed_effect(walnut, v) for v in (0.5, 1.4999, 1.5, 3.4999, 3.5, 5.0)] == [
         "uncracked", "uncracked", "cracked", "cracked", "smashed", "smashed"]
-    aligned, crooked = np.radians(10.0), np.radians(20.0)
+    aligned, crooked = np.radians(25.0), np.radians(35.0)
     assert observed_effect(carrot, 1.0, aligned) == "cut"
-    assert observed_effect(carrot, 0.3, aligned) == "uncut"
+    assert observed_effect(carrot, 0.25, aligned) == "uncut"
     assert observed_effect(carrot, 1.0, crooked) == "uncut"

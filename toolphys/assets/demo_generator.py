@@ -14,9 +14,10 @@ simulator's grip spring lets contact push the tool back).
 
 The tool turns with the arc: ``R_tool(φ) = Rot(w, φ) · R_tilt · R_0`` about ``w = u × ẑ``, where
 ``R_0`` points the strike part's outward normal straight down (−ẑ) and the tool's long axis along
-``u`` (radially out from the pivot), and ``R_tilt`` is a small fixed tilt (rotations about ``w``
-and ``u``). The tool-frame origin is ``S(φ) − R_tool(φ) s`` with ``s`` the strike point in the
-tool frame, so the strike point follows the arc exactly whatever the tilt.
+``u`` (radially out from the pivot), and ``R_tilt`` is a fixed tilt (rotations about ``w`` and
+``u``: a few degrees for the hammer; for the knife, the roll of its blade about the edge). The
+tool-frame origin is ``S(φ) − R_tool(φ) s`` with ``s`` the strike point in the tool frame, so the
+strike point follows the arc exactly whatever the tilt.
 
 Speed profile: minimum jerk, ``σ(τ) = 10τ³ − 15τ⁴ + 6τ⁵``. The approach is the first half of a
 minimum-jerk move from ``Φ`` to ``−Φ``, so contact comes at its bell-shaped speed peak,
@@ -31,10 +32,16 @@ Tasks
 * ``walnut`` (hammer): heading within ±15° of +x (along the walnut's long axis), ``V`` uniform in
   0.5–5 m/s, ``Φ`` in 0.8–1.6 rad, contact a few mm (≤ 3 mm) off the top centre of the walnut
   mesh (the surface point straight above), tilt ±6° about ``w`` and ``u``.
-* ``carrot`` (knife): the swing plane is the blade plane; its heading is +y turned about ẑ by the
-  blade angle β ∈ [0°, 42°] (either sign), so the blade plane meets the cut plane (``x = x_cut``,
-  across the carrot) at about β; ``V`` in 0.2–2 m/s, ``Φ`` in 0.3–0.9 rad, a roll of ±3° about
-  ``u``, ``x_cut`` in −70…+50 mm along the carrot (crown at −x), at the top of the carrot.
+* ``carrot`` (knife): the swing plane is across the carrot, heading +y within ±3° (so the
+  edge runs along ``u``, across the carrot, and the blade plane is the cut plane ``x = x_cut``
+  when the knife is upright); the misalignment is a roll ``β`` of the blade about its edge (about
+  ``u``, the second tilt angle), uniform in 0°–60° of either sign: the edge still meets the
+  carrot first, but the blade's flat leans ``β`` out of the cut plane and leads more and more as
+  ``β`` grows (the paper's ``d_tool``, the angle between the edge's outward normal and the
+  velocity, is ``|β|`` at contact, and so is the blade angle up to the heading jitter);
+  ``V`` in 0.2–2 m/s, ``Φ`` in 0.3–0.9 rad, no tilt about ``w``, ``x_cut`` in −60…+5 mm
+  along the carrot (crown at −x; the smaller piece of a cut holds 15–45 % of the carrot: the
+  paper's task is cutting the carrot in half), at the top of the carrot.
 
 Observed effect
 ---------------
@@ -44,12 +51,15 @@ thresholds are the task's data, ``data/demos/<task>/labels.toml``:
 * walnut: by strike speed, ``uncracked`` below 1.5 m/s, ``cracked`` up to 3.5 m/s, ``smashed``
   above (keys ``thresholds`` and ``effects``);
 * carrot: ``cut`` when the blade angle (between the blade plane and the cut plane) is below
-  ``max_blade_angle`` (15°) and the speed at least ``min_speed`` (0.6 m/s), ``uncut`` otherwise.
+  ``max_blade_angle`` (30°: a blade leaning less than that makes a slanted cut, one rolled further
+  presses its flat on the carrot) and the speed at least ``min_speed`` (0.3 m/s: a slower chop is a
+  press still on its way through when the record's 0.2 s after contact end), ``uncut`` otherwise.
 
 Each demonstration's ``meta`` records ``t_contact`` (s), ``strike_speed`` (m/s),
 ``contact_point`` (m), ``strike_direction``, ``strike_point_tool`` (m, tool frame),
 ``d_tool`` (rad, angle between the strike part's normal and the velocity), ``swing_radius`` (m),
-``swing_angle`` (rad), ``heading`` (rad), ``tilt`` (rad), ``blade_angle`` (rad, carrot),
+``swing_angle`` (rad), ``heading`` (rad), ``tilt`` (rad), ``roll`` (rad, the blade's roll
+about its edge, carrot), ``blade_angle`` (rad, carrot),
 ``seed`` and ``index``.
 """
 
@@ -99,10 +109,10 @@ TASKS = {
         "speed": (0.2, 2.0),
         "radius": (0.30, 0.45),
         "swing_angle": (0.3, 0.9),
-        "blade_angle": np.radians(42.0),
-        "cut_range": (-0.070, 0.050),
+        "heading": np.radians(3.0),
+        "roll": np.radians(60.0),
+        "cut_range": (-0.060, 0.005),
         "offset": 2e-3,
-        "roll": np.radians(3.0),
     },
 }
 
@@ -215,11 +225,11 @@ def generate_demo(task: str, index: int, seed: int, *, tool=None, target=None, r
         cx, cy = r * np.cos(angle), r * np.sin(angle)
         tilt = rng.uniform(-spec["tilt"], spec["tilt"], size=2)
     else:
-        beta = float(rng.uniform(0.0, spec["blade_angle"])) * rng.choice([-1.0, 1.0])
-        heading = np.pi / 2.0 + beta
+        heading = np.pi / 2.0 + float(rng.uniform(-spec["heading"], spec["heading"]))
+        roll = float(rng.uniform(0.0, spec["roll"])) * rng.choice([-1.0, 1.0])
         cx = float(rng.uniform(*spec["cut_range"]))
         cy = float(rng.uniform(-spec["offset"], spec["offset"]))
-        tilt = np.array([0.0, rng.uniform(-spec["roll"], spec["roll"])])
+        tilt = np.array([0.0, roll])
     contact = np.array([cx, cy, surface_top(target.vertices, target.surface, cx, cy)])
 
     t_swing = 15.0 * swing_angle * radius / (8.0 * speed)
@@ -273,6 +283,7 @@ def generate_demo(task: str, index: int, seed: int, *, tool=None, target=None, r
         blade_normal = R_tool[n_contact] @ np.asarray(tool.blade_normal, dtype=float)
         blade_angle = float(np.arccos(np.clip(abs(blade_normal[0]) / np.linalg.norm(blade_normal), 0.0, 1.0)))
         meta["blade_angle"] = blade_angle
+        meta["roll"] = float(tilt[1])
     return Demonstration(
         name=f"{task}-{index:03d}",
         tool=tool.name,

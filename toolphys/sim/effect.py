@@ -9,8 +9,12 @@ ours is a rule on the fragments, with thresholds from the task TOML's ``[effect]
   more than ``max_pieces`` pieces, or the largest holds less than ``min_largest``;
   ``uncracked`` when there is one piece and less than ``crack_onset`` of the faces broke;
   ``cracked`` otherwise (a crack through the shell, or a few large pieces).
-* ``cut`` rule (carrot): ``cut`` when the two largest fragments hold at least ``min_two_largest``
-  of the volume and each at least ``min_piece`` (split into two), ``uncut`` otherwise.
+* ``cut`` rule (carrot): a blade driven into the carrot crushes a little tissue under its edge;
+  on a coarse mesh those are single tets or small clusters that come loose along the cut. So
+  fragments holding less than ``min_fragment`` of the volume are crumbs and do not count, and
+  the carrot is ``cut`` when, among the remaining pieces (volume ``P``), the two largest
+  ``f₁ ≥ f₂`` satisfy ``f₂ ≥ min_piece`` and ``f₁ + f₂ ≥ min_two_largest · P`` (split in two,
+  not into three or more pieces); ``uncut`` otherwise (one piece, or everything crumbled).
 """
 
 from __future__ import annotations
@@ -69,10 +73,12 @@ def classify(fractions, rule: EffectRule, broken_fraction: float = 0.0) -> str:
     """Status of a trial from its fragments' volume fractions (any order, summing to 1) and the
     share of its interior faces that broke."""
     f = np.sort(np.asarray(fractions, dtype=float))[::-1]
-    pieces = len(f)
     if rule.kind == "cut":
-        two = f[:2].sum() if pieces >= 2 else 0.0
-        return "cut" if pieces >= 2 and two >= rule.min_two_largest and f[1] >= rule.min_piece else "uncut"
+        kept = f[f >= rule.min_fragment]
+        if len(kept) < 2:
+            return "uncut"
+        split = kept[1] >= rule.min_piece and kept[:2].sum() >= rule.min_two_largest * kept.sum()
+        return "cut" if split else "uncut"
     large = int(np.sum(f >= rule.min_fragment))
     if broken_fraction > rule.smash_onset or large > rule.max_pieces or f[0] < rule.min_largest:
         return "smashed"
