@@ -69,7 +69,7 @@ def test_workspace_target_reachable_by_ik(robot):
     goal = GoalSpec(above, [0.0, 0.0, -0.5], 0.0)
     # functional frame = the ee frame, rotated so that z is the approach axis
     _, R, p = chain.dynamics.frame_offset(robot.ee_frame)
-    result = ik.solve(np.concatenate([R.reshape(-1, order="F"), p]), goal, n_seeds=8, seed=0)
+    result = ik.solve(np.concatenate([R.reshape(-1, order="F"), p]), np.tile(p, 8), goal, n_seeds=8, seed=0)
     assert result.success, result.message
     assert robot.workspace.table_height < robot.workspace.target_position[2] + 1e-12
 

@@ -132,7 +132,10 @@ def test_small_table_one_ours_beats_the_kinematic_baseline_for_both_robots(tmp_p
     from toolphys.evaluate.batch import load_records
     from toolphys.evaluate.experiments import success_rates
 
-    size = dataclasses.replace(ExperimentSize.quick(), max_parts=2, rolls=(0.5 * math.pi, 1.5 * math.pi), trials=2,
+    # rolls π/2 and π: there each robot's cheapest strike is with the face (the UR5's at π). At
+    # 3π/2 the UR5's cheapest is the handle's side (grasping the head), which smashes the walnut
+    # at the goal's 2.5 m/s: that compares striking parts, not planners.
+    size = dataclasses.replace(ExperimentSize.quick(), max_parts=2, rolls=(0.5 * math.pi, math.pi), trials=2,
                                steps=45)
     r = success_rates(out=tmp_path / "t1", size=size, executor="local", workers=2, progress=False,
                       planners=("kinematic", "in_ocp"))

@@ -33,7 +33,7 @@ def test_the_normal_plane_is_an_orthonormal_basis_completed_by_the_velocity(v_to
 def test_the_goal_pose_puts_the_face_on_the_contact_at_the_angle_d_tool(ur5, ik, hammer, d_tool):
     goal = GoalSpec(ur5.workspace.target_position + [0.0, 0.0, 0.03], [0.0, 0.0, -1.0], d_tool)
     vkc = build_vkc(ur5, hammer, "handle_side", "face", 0.5 * np.pi)
-    result = ik.solve(functional_values(vkc), goal, n_seeds=6, seed=0)
+    result = ik.solve(functional_values(vkc), vkc.box_values(), goal, n_seeds=6, seed=0)
     assert np.isfinite(result.position_error), result.message
     data = vkc.model.createData()
     pin.framesForwardKinematics(vkc.model, data, result.q)

@@ -157,3 +157,38 @@ def test_loading_a_missing_strategy_names_the_file(tmp_path):
 
     with pytest.raises(PlanningError, match="nothing.json"):
         Strategy.load(tmp_path / "nothing")
+
+
+def _lowest_tool_point(vkc, q):
+    """Lowest world height (m) of any tool mesh vertex at each knot, by pinocchio's kinematics."""
+    model, data = vkc.model, vkc.model.createData()
+    fid = model.getFrameId(vkc.tool_frame)
+    vertices = np.asarray(vkc.tool.mesh.vertices)
+    lowest = []
+    for qk in q:
+        pin.framesForwardKinematics(model, data, qk)
+        pose = data.oMf[fid]
+        lowest.append(float((vertices @ pose.rotation.T + pose.translation)[:, 2].min()))
+    return np.array(lowest)
+
+
+def test_the_tool_box_keeps_the_whole_tool_above_the_table(monkeypatch):
+    """Baxter holding the hammer by its face (p6) and striking with the handle (p3): kept clear by
+    the gripper and the striking point alone, the handle's end swings into the table (the plan
+    Table I once executed); the box corners keep every vertex of the hammer above it."""
+    from toolphys import load_tool
+    from toolphys.plan.vkc import VKC
+
+    baxter, hammer = load_robot("baxter_right"), load_tool("hammer")
+    table = baxter.workspace.table_height
+    strike = GoalSpec(baxter.workspace.target_position + [0.0, 0.0, 0.028], [0.0, 0.0, -2.5], 0.0)
+    planner = Planner(baxter, knots=KNOTS)
+    boxed = planner.solve(hammer, "p6", "p3", strike, grasp_roll=1.5 * np.pi)
+    assert boxed.ok, boxed.status
+    lowest_boxed = _lowest_tool_point(boxed.vkc, boxed.trajectory["q"])
+    assert lowest_boxed.min() >= table - 1e-7
+    monkeypatch.setattr(VKC, "box_values", lambda self: np.tile(self.joint_T_tool[:3, 3], 8))
+    unboxed = planner.solve(hammer, "p6", "p3", strike, grasp_roll=1.5 * np.pi)
+    assert unboxed.ok, unboxed.status
+    assert _lowest_tool_point(unboxed.vkc, unboxed.trajectory["q"]).min() < table
+    assert boxed.cost["total"] >= unboxed.cost["total"] - 1e-9

@@ -7,7 +7,9 @@ functions (and one NLP built from them) serves every (affordance, functional, ro
 * ``payload`` (10,): ``[m, c_x, c_y, c_z, I_xx, I_yy, I_zz, I_xy, I_xz, I_yz]`` of the tool in the
   joint frame (kg, m, kg m²), as `toolphys.plan.vkc.VKC.payload_values` gives it;
 * ``functional`` (12,): the joint ← functional placement, rotation column-major then
-  translation, as `functional_values` gives it.
+  translation, as `functional_values` gives it;
+* ``box`` (24,): the eight corners of the tool's oriented bounding box in the joint frame (m),
+  corner by corner, as `toolphys.plan.vkc.VKC.box_values` gives it.
 """
 
 from __future__ import annotations
@@ -35,6 +37,8 @@ class Chain:
         (z axis) of the functional frame.
     functional_jacobian : ``(q, functional) → J`` (3×nv): ``ṗ_f = J q̇`` (m/s per rad/s).
     ee_position : ``q → p_ee`` (m), the end-effector (gripper) origin.
+    box_heights : ``(q, box) → z`` (8,): world heights of the tool's box corners (m),
+        ``z_i = p_j,z + (R_j c_i)_z`` with ``(R_j, p_j)`` the joint's world placement.
     rnea : ``(q, v, a, payload) → τ``;  aba : ``(q, v, τ, payload) → a``.
     """
 
@@ -56,6 +60,9 @@ class Chain:
         self.functional_jacobian = ca.Function("functional_jacobian", [q, functional], [J])
         pe, _ = dyn.placement_expr(q, self.joint, ca.DM(R_ee), ca.DM(p_ee))
         self.ee_position = ca.Function("ee_position", [q], [pe])
+        box = ca.SX.sym("box", 24)
+        p_j, R_j = dyn.placement_expr(q, self.joint, ca.DM.eye(3), ca.DM.zeros(3))
+        self.box_heights = ca.Function("box_heights", [q, box], [(p_j[2] + R_j[2, :] @ ca.reshape(box, 3, 8)).T])
         body = self._payload(payload)
         self.rnea = ca.Function("rnea_payload", [q, v, a, payload], [dyn.rnea_expr(q, v, a, body)])
         self.aba = ca.Function("aba_payload", [q, v, a, payload], [dyn.aba_expr(q, v, a, body)])

@@ -5,7 +5,7 @@ Step 1 solves, from several seeds, the nonlinear program::
     min_q  Σ_i ((q_i − q0_i) / (q_max,i − q_min,i))²            (stay close to the start pose)
     s.t.   p_f(q) = p_g                                          (functional centre at contact)
            ∠(n_f(q), v̂) = d_tool,  v̂ = v_tool / |v_tool|         (paper eq. 9)
-           z_ee(q) ≥ table + clearance,   q_min ≤ q ≤ q_max
+           z_ee(q) ≥ table + clearance,   z_box(q) ≥ table,   q_min ≤ q ≤ q_max
 
 The angle condition is not imposed as the paper's ``n_f·v̂ = cos d_tool``: at ``d_tool = 0`` (the
 usual strike) that is the maximum of ``n_f·v̂``, its gradient vanishes at every solution, the
@@ -16,7 +16,8 @@ constraint qualification fails and IPOPT needs 50–150 iterations or stops with
 
     n_f·e₁ = sin d_tool cos φ,   n_f·e₂ = sin d_tool sin φ,   cos d_tool (n_f·v̂) ≥ 0
 
-whose Jacobian has full rank at every ``d_tool``.
+whose Jacobian has full rank at every ``d_tool``. ``z_box`` are the heights of the corners of the
+tool's oriented bounding box (`toolphys.plan.tool_box`): no part of the tool is below the table.
 
 IPOPT keeps the feasible solution of least objective whose goal velocity respects the
 joint speed limits. The first seed is the reference pose itself; since the objective is the
@@ -91,13 +92,14 @@ class GoalIK:
         functional = ca.SX.sym("functional", 12)
         goal_p, v_hat, e1, e2 = (ca.SX.sym(n, 3) for n in ("p_g", "v_hat", "e1", "e2"))
         cos_d, sin_d, table = ca.SX.sym("cos_d"), ca.SX.sym("sin_d"), ca.SX.sym("table")
+        box = ca.SX.sym("box", 24)
         q_ref = ca.SX.sym("q_ref", nv)
         p_f, n_f = chain.functional_pose(q, functional)
         scale = ca.DM(1.0 / np.maximum(robot.q_max - robot.q_min, 1e-6))
         objective = ca.sumsqr((q - q_ref) * scale)
         g = ca.vertcat(p_f - goal_p, ca.dot(n_f, e1) - sin_d * ca.cos(phi), ca.dot(n_f, e2) - sin_d * ca.sin(phi),
-                       cos_d * ca.dot(n_f, v_hat), chain.ee_position(q)[2] - table)
-        params = ca.vertcat(functional, goal_p, v_hat, e1, e2, cos_d, sin_d, table, q_ref)
+                       cos_d * ca.dot(n_f, v_hat), chain.ee_position(q)[2] - table, chain.box_heights(q, box) - table)
+        params = ca.vertcat(functional, box, goal_p, v_hat, e1, e2, cos_d, sin_d, table, q_ref)
         nlp = {"x": ca.vertcat(q, phi), "f": objective, "g": g, "p": params}
         self._normal = ca.Function("functional_normal", [q, functional], [n_f])
         options = {**IPOPT_QUIET, "ipopt.max_iter": 150, "ipopt.tol": 1e-10}
@@ -108,8 +110,8 @@ class GoalIK:
             self.solver, _ = compiled_nlpsol(name, nlp, options)
         else:
             self.solver = ca.nlpsol("goal_ik", "ipopt", nlp, options)
-        self.lbg = np.r_[np.zeros(6), clearance]
-        self.ubg = np.r_[np.zeros(5), np.inf, np.inf]
+        self.lbg = np.r_[np.zeros(6), clearance, np.zeros(8)]
+        self.ubg = np.r_[np.zeros(5), np.full(10, np.inf)]
         self.lbx = robot.q_min + limit_margin
         self.ubx = robot.q_max - limit_margin
 
@@ -120,14 +122,15 @@ class GoalIK:
         lo, hi = np.maximum(self.lbx, -np.pi), np.minimum(self.ubx, np.pi)
         return [np.clip(robot.q0, self.lbx, self.ubx)] + [rng.uniform(lo, hi) for _ in range(n - 1)]
 
-    def solve(self, functional: np.ndarray, goal, *, n_seeds: int = 6, seed: int = 0,
+    def solve(self, functional: np.ndarray, box: np.ndarray, goal, *, n_seeds: int = 6, seed: int = 0,
               q_ref: np.ndarray | None = None, exhaustive: bool = False) -> IKResult:
         """Best goal pose over ``n_seeds`` seeds and its goal velocity (see module docstring).
 
         ``exhaustive=False`` stops after the first seed (the reference pose) when it gives a usable
         goal; ``True`` solves every seed and keeps the best.
 
-        ``functional`` is `toolphys.plan.chain.functional_values` of the VKC; ``goal`` a GoalSpec.
+        ``functional`` is `toolphys.plan.chain.functional_values` of the VKC, ``box`` its
+        `toolphys.plan.vkc.VKC.box_values`; ``goal`` a GoalSpec.
         Never raises for an unreachable goal: the result says why it failed.
         """
         robot = self.chain.robot
@@ -138,7 +141,7 @@ class GoalIK:
         e1, e2 = normal_plane(goal.v_tool)
         sin_d = np.sin(goal.d_tool)
         ref = robot.q0 if q_ref is None else q_ref
-        p = np.r_[functional, goal.contact_point, v_hat, e1, e2, np.cos(goal.d_tool), sin_d,
+        p = np.r_[functional, box, goal.contact_point, v_hat, e1, e2, np.cos(goal.d_tool), sin_d,
                   robot.workspace.table_height, ref]
         candidates = []
         seeds = self.seeds(n_seeds, seed)

@@ -7,7 +7,8 @@ Problem, with ``N`` knots, step ``h = T / N``, states ``(q_k, v_k)``, ``k = 0…
           a_k = ABA(q_k, v_k, u_k)      ("forward":  u free, the paper's transcription)
           u_k = RNEA(q_k, v_k, a_k)     ("inverse":  a free, u an expression; faster)
           q_0 = q_start, v_0 = 0,  q_min ≤ q ≤ q_max,  |v| ≤ v_max,  |u| ≤ τ_max,  T_min ≤ T ≤ T_max
-          z_f(q_k), z_ee(q_k) ≥ table + clearance,  |p_f(q_k) − c_t| ≥ r_t   for 0 < k < N
+          z_f(q_k), z_ee(q_k), z_box(q_k) ≥ table + clearance,  |p_f(q_k) − c_t| ≥ r_t   for 0 < k < N
+          z_ee(q_N), z_box(q_N) ≥ table
           goal "two_step": q_N = q_g, v_N = q̇_g   (from `toolphys.plan.ik.GoalIK`)
           goal "in_ocp":   p_f(q_N) = p_g,  ∠(n_f(q_N), v̂) = d_tool,  J(q_N) v_N = v_tool
 
@@ -21,7 +22,9 @@ normal to ``v̂`` and a free azimuth ``φ`` (one more decision variable), the sa
 whose Jacobian has full rank at every ``d_tool`` (``φ`` is fixed when ``sin d_tool = 0``).
 
 ``c_t`` is the target's centre on the table and ``r_t = |p_g − c_t|``, so the functional part
-approaches the contact from outside the target. Both transcriptions impose the same discrete
+approaches the contact from outside the target. ``z_box`` are the heights of the eight corners of
+the tool's oriented bounding box (`toolphys.plan.tool_box`), so no part of the tool (a hammer's
+head swinging under its handle, say) passes below the table. Both transcriptions impose the same discrete
 dynamics, so their optima coincide up to solver tolerance. Default weights make the cost
 dimensionless per second: ``W_q̇ = diag(1/v_max²)``, ``W_u = diag(1/τ_max²)``, ``w_T = 1``.
 
@@ -90,7 +93,8 @@ class OCP:
     W_qdot, W_u : diagonal weights (nv,), default ``1/v_max²`` and ``1/τ_max²``.
     w_T : weight of the final time (1/s).
     T_bounds : (T_min, T_max) (s).
-    clearance : height kept above the table by the functional point and gripper (m).
+    clearance : height kept above the table by the functional point, the gripper and the tool's
+        box before the final knot (m).
     max_iter : IPOPT iteration limit.
     compile : evaluate compiled C (MX problem, disk cache) instead of interpreted SX.
 
@@ -128,13 +132,14 @@ class OCP:
         phi = S.sym("phi")  # azimuth of the functional normal about v̂ (in-OCP goal only)
         x = ca.vertcat(ca.vec(Q), ca.vec(V), ca.vec(A), T, phi)
         sizes = {"payload": 10, "functional": 12, "q_goal": nv, "v_goal": nv, "p_goal": 3, "v_tool": 3, "e1": 3,
-                 "e2": 3, "cos_d": 1, "sin_d": 1, "centre": 3, "radius": 1, "table": 1}
+                 "e2": 3, "cos_d": 1, "sin_d": 1, "centre": 3, "radius": 1, "table": 1, "box": 24}
         p = S.sym("p", sum(sizes.values()))
         offsets = np.cumsum([0, *sizes.values()])
         par = {name: p[int(offsets[i]):int(offsets[i + 1])] for i, name in enumerate(sizes)}
         payload, functional, q_goal, v_goal = par["payload"], par["functional"], par["q_goal"], par["v_goal"]
         p_goal, v_tool, e1, e2 = par["p_goal"], par["v_tool"], par["e1"], par["e2"]
         cos_d, sin_d, centre, radius, table = par["cos_d"], par["sin_d"], par["centre"], par["radius"], par["table"]
+        box = par["box"]
         h = T / N
 
         payloads = ca.repmat(payload, 1, N)
@@ -158,9 +163,12 @@ class OCP:
         pose = chain.functional_pose.map(N + 1)
         P_f, N_f = pose(Q, ca.repmat(functional, 1, N + 1))
         Z_ee = chain.ee_position.map(N + 1)(Q)[2, :]
+        Z_box = chain.box_heights.map(N)(Q[:, 1:], ca.repmat(box, 1, N))
         inner = slice(1, N)
         add(P_f[2, inner] - table, clearance, np.inf)
         add(Z_ee[inner] - table, clearance, np.inf)
+        add(Z_box[:, :N - 1] - table, clearance, np.inf)
+        add(Z_box[:, N - 1] - table, 0.0, np.inf)
         D = P_f[:, inner] - ca.repmat(centre, 1, N - 1)
         add(ca.sum1(D * D) - radius**2, 0.0, np.inf)
         add(Z_ee[N] - table, 0.0, np.inf)
@@ -242,7 +250,7 @@ class OCP:
 
     # --- solving ----------------------------------------------------------------------------
 
-    def parameters(self, payload, functional, goal, q_goal=None, v_goal=None, workspace=None) -> np.ndarray:
+    def parameters(self, payload, functional, box, goal, q_goal=None, v_goal=None, workspace=None) -> np.ndarray:
         ws = workspace or self.robot.workspace
         centre = np.asarray(ws.target_position, float)
         radius = float(np.linalg.norm(goal.contact_point - centre))
@@ -250,7 +258,7 @@ class OCP:
         vg = np.zeros(self.nv) if v_goal is None else v_goal
         e1, e2 = normal_plane(goal.v_tool)
         return np.r_[payload, functional, qg, vg, goal.contact_point, goal.v_tool, e1, e2, np.cos(goal.d_tool),
-                     np.sin(goal.d_tool), centre, radius, ws.table_height]
+                     np.sin(goal.d_tool), centre, radius, ws.table_height, box]
 
     def _azimuth(self, x0, functional, goal) -> tuple[float, tuple]:
         """``φ`` of the guess's final functional normal and the bounds of ``φ`` (fixed unless the
@@ -265,16 +273,18 @@ class OCP:
             return phi, (phi, phi)
         return phi, (-4 * np.pi, 4 * np.pi)
 
-    def solve(self, payload, functional, goal, x0: np.ndarray, *, q_start=None, q_goal=None, v_goal=None,
+    def solve(self, payload, functional, box, goal, x0: np.ndarray, *, q_start=None, q_goal=None, v_goal=None,
               workspace=None) -> OCPResult:
         """Solve from the decision-vector guess ``x0``; never raises on infeasibility.
+
+        ``payload``, ``functional``, ``box``: the tool and its grasp as `toolphys.plan.chain` describes.
 
         ``q_goal``/``v_goal`` are required in the two-step mode (from `GoalIK`).
         """
         if self.goal_mode == "two_step" and (q_goal is None or v_goal is None):
             raise PlanningError("the two-step goal mode needs q_goal and v_goal from the IK step")
         q_start = self.robot.q0 if q_start is None else q_start
-        p = self.parameters(payload, functional, goal, q_goal, v_goal, workspace)
+        p = self.parameters(payload, functional, box, goal, q_goal, v_goal, workspace)
         x0 = np.array(x0, float)
         x0[-1], phi_range = self._azimuth(x0, functional, goal)
         lbx, ubx = self.bounds(q_start, phi_range)

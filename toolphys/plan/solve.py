@@ -109,8 +109,8 @@ class Planner:
         except ToolphysError as exc:
             return self._strategy(tool, names, grasp_roll, goal_mode, goal, f"invalid: {exc}", None, None, {})
         names = (vkc.affordance.name, vkc.functional.name)
-        payload, fvals = vkc.payload_values(), functional_values(vkc)
-        ik = self.ik.solve(fvals, goal, n_seeds=self.ik_seeds, seed=seed)
+        payload, fvals, box = vkc.payload_values(), functional_values(vkc), vkc.box_values()
+        ik = self.ik.solve(fvals, box, goal, n_seeds=self.ik_seeds, seed=seed)
         if not ik.success and (goal_mode == "two_step" or ik.message.startswith("unreachable")):
             return self._strategy(tool, names, grasp_roll, goal_mode, goal, ik.message, None, vkc, {})
         two_step = None
@@ -118,7 +118,7 @@ class Planner:
             ocp = self.ocp("two_step")
             x0 = warm_start if warm_start is not None and goal_mode == "two_step" else \
                 ocp.initial_guess(self.robot.q0, ik.q, ik.qdot, self.T_guess, payload)
-            two_step = ocp.solve(payload, fvals, goal, x0, q_goal=ik.q, v_goal=ik.qdot)
+            two_step = ocp.solve(payload, fvals, box, goal, x0, q_goal=ik.q, v_goal=ik.qdot)
             status = self._checked(two_step)
             if goal_mode == "two_step":
                 return self._strategy(tool, names, grasp_roll, goal_mode, goal, status, two_step, vkc,
@@ -133,7 +133,7 @@ class Planner:
         else:
             x0 = ocp.initial_guess(self.robot.q0, ik.q, np.clip(ik.qdot, -self.robot.v_max, self.robot.v_max),
                                    self.T_guess, payload)
-        result = ocp.solve(payload, fvals, goal, x0)
+        result = ocp.solve(payload, fvals, box, goal, x0)
         status = self._checked(result)
         meta = {}
         if two_step is not None and (status != "ok" or result.total > two_step.total):

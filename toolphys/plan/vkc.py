@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from toolphys.errors import PlanningError
+from toolphys.plan.tool_box import tool_box_corners
 
 __all__ = ["VKC", "build_vkc", "grasp_transform", "resolve_part"]
 
@@ -84,6 +85,12 @@ class VKC:
         com = R @ np.asarray(self.tool.center_of_mass, float) + p
         I = R @ np.asarray(self.tool.inertia, float) @ R.T
         return np.array([self.tool.mass, *com, I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2]])
+
+    def box_values(self) -> np.ndarray:
+        """The (24,) corners of the tool's oriented bounding box in the joint frame (m), corner by
+        corner (`toolphys.plan.tool_box`): the points the planner keeps above the table."""
+        corners = tool_box_corners(self.tool)
+        return (corners @ self.joint_T_tool[:3, :3].T + self.joint_T_tool[:3, 3]).ravel()
 
 
 def build_vkc(robot, tool, affordance_part, functional_part, grasp_roll: float = 0.0) -> VKC:
