@@ -150,3 +150,29 @@ def test_dataset_columns_follow_the_documented_rules(data):
     assert "simulation.contact_force:peak" in everything.columns
     with pytest.raises(LearnError, match="'action.angular_velocity' is constant"):
         variable_frame(frame, "effect.pieces")
+
+
+def test_without_a_vote_winner_the_prg_goes_down_through_the_laws_strong_variables(data, small_engine, monkeypatch):
+    """When the held-out vote elects no variable of the effect's law (few, noisy rows), IDSR still
+    explains the law's variables whose variance drop on all rows reaches ``min_drop``."""
+    import importlib
+
+    from toolphys.learn.contribution import variance_drops
+
+    module = importlib.import_module("toolphys.learn.idsr")  # the package re-exports the function under this name
+
+    real_deepen = module.deepen
+
+    def deepen_without_winners(frame, target, level, hierarchy, **kwargs):
+        law, used, log = real_deepen(frame, target, level, hierarchy, **kwargs)
+        return (law, set(), log) if target == "effect.pieces" else (law, used, log)
+
+    monkeypatch.setattr(module, "deepen", deepen_without_winners)
+    prg = idsr(data, "effect.pieces", seed=0, n_seeds=2, engine=small_engine)
+    law = prg.expressions["effect.pieces"]
+    drops = variance_drops(law, data, data["effect.pieces"].to_numpy())
+    strong = sorted(v for v in law.variables if drops[v] >= 0.05)
+    assert strong, "the planted effect depends strongly on its simulation variables"
+    assert sorted(v for v in prg.expressions if v != "effect.pieces") == strong
+    notes = [r["fallback"] for r in prg.log if "fallback" in r]
+    assert len(notes) == 1 and all(v in notes[0] for v in strong)

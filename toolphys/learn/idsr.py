@@ -18,7 +18,10 @@ For one explained variable ``y`` and the level below it:
    deepening stops there and the last law is the result (the log says so).
 
 The Effect is explained by Simulation variables first; then each Simulation variable the effect's
-law uses is explained by Action variables (:func:`idsr`).
+law uses is explained by Action variables (:func:`idsr`). When no variable of a law won the
+held-out vote (few, noisy rows: each search judges on a quarter of them), the PRG still goes down a
+level, as the paper's algorithm does, through the law's variables whose variance drop on *all*
+rows is at least ``min_drop``; the last log record of that law says so (``"fallback"``).
 """
 
 from __future__ import annotations
@@ -263,5 +266,11 @@ def idsr(
         drops = variance_drops(law, frame, frame[explained].to_numpy())
         for name, weight in shares(drops).items():
             prg.edges.append(Edge(name, explained, weight, drops[name]))
-        pending.extend(v for v in law.variables if v in used and v not in prg.expressions and v not in pending)
+        below = [v for v in law.variables if v in used]
+        if not below:
+            below = [v for v in law.variables if drops.get(v, 0.0) >= min_drop]
+            if below:
+                log[-1]["fallback"] = (f"no variable won the held-out vote; explaining the law's variables whose "
+                                       f"variance drop on all {frame.height} rows is at least {min_drop:g}: {below}")
+        pending.extend(v for v in below if v not in prg.expressions and v not in pending)
     return prg
