@@ -175,8 +175,8 @@ def run_pipeline(out, settings: PipelineSettings | None = None, *, executor: str
         learned = {"expressions": {k: str(v) for k, v in prg.expressions.items()}, "effect": effect}
         goal_source = "learned"
         log(f"[2/4] learned the PRG of {settings.effect} from {frame.height} trials:")
-        for target, law in prg.expressions.items():
-            log(f"        {target} = {law}")
+        for law in prg.expressions.values():
+            log(f"        {law}")
         log(f"      goal for {settings.effect} = {effect:.4g} (the cracked trials' median; v_tool "
             f"{goal.meta['v_tool']}): v_tool {[round(float(x), 3) for x in goal.v_tool]} m/s, "
             f"d_tool {goal.d_tool:.3f} rad")
