@@ -53,7 +53,8 @@ thresholds are the task's data, ``data/demos/<task>/labels.toml``:
 * carrot: ``cut`` when the blade angle (between the blade plane and the cut plane) is below
   ``max_blade_angle`` (30°: a blade leaning less than that makes a slanted cut, one rolled further
   presses its flat on the carrot) and the speed at least ``min_speed`` (0.3 m/s: a slower chop is a
-  press still on its way through when the record's 0.2 s after contact end), ``uncut`` otherwise.
+  press that has not reached the board 0.2 s after contact, the simulated window), ``uncut``
+  otherwise.
 
 Each demonstration's ``meta`` records ``t_contact`` (s), ``strike_speed`` (m/s),
 ``contact_point`` (m), ``strike_direction``, ``strike_point_tool`` (m, tool frame),
