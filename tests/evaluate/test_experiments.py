@@ -132,9 +132,9 @@ def test_small_table_one_ours_beats_the_kinematic_baseline_for_both_robots(tmp_p
     from toolphys.evaluate.batch import load_records
     from toolphys.evaluate.experiments import success_rates
 
-    # rolls π/2 and π: there each robot's cheapest strike is with the face (the UR5's at π). At
-    # 3π/2 the UR5's cheapest is the handle's side (grasping the head), which smashes the walnut
-    # at the goal's 2.5 m/s: that compares striking parts, not planners.
+    # the UR5's cheapest face strike at rolls π/2 and 3π/2 (roll π/2) smashes the coarse walnut at
+    # 2.5 m/s (6 pieces), its cheapest at π cracks it. The goal fixes the face's velocity and
+    # normal, not its turn about the normal nor its spin; which of them decides is not established.
     size = dataclasses.replace(ExperimentSize.quick(), max_parts=2, rolls=(0.5 * math.pi, math.pi), trials=2,
                                steps=45)
     r = success_rates(out=tmp_path / "t1", size=size, executor="local", workers=2, progress=False,
@@ -148,6 +148,8 @@ def test_small_table_one_ours_beats_the_kinematic_baseline_for_both_robots(tmp_p
         assert row["ci_low"] <= row["rate"] <= row["ci_high"]
         if row["status"] != "ok":
             assert row["not_executable"] == row["trials"] and row["simulated"] == 0
+    ours = table.filter(table["planner"] == "in_ocp")
+    assert set(ours["strategy"].str.split("→").list.get(1)) == {load_tool("hammer").human_strike}  # the learned part
     for robot in ("baxter_right", "ur5"):
         assert r.rate(robot, "in_ocp") > r.rate(robot, "kinematic"), table
     assert _is_png(draw_success_rates(r, tmp_path / "table1.png"))

@@ -10,6 +10,13 @@ For each robot of ``size.robots`` four planners produce one strategy for the wal
   valid strategy of the search;
 * ``in_ocp`` — ours with the goal inside the optimal-control problem: the cheapest of its search.
 
+Ours strike with the part the goal was learned from, the demonstrations' striking part (the
+hammer's face, ``tool.human_strike``); the search is over the grasp part and roll. The learned
+``v_tool`` is the velocity at which *that* part cracks the walnut: another part (the handle's
+side, the head's end) puts the momentum on a narrower contact and smashes the walnut at the same
+speed (the quick run's cheapest strategies struck with them, and 12 of 12 trials smashed). A
+goal for any part is the Fig. 7 question, where there is no demonstrated part.
+
 Each strategy is executed ``size.trials`` times (`toolphys.evaluate.execute`) with the walnut's
 Young's modulus and fracture strain drawn independently in ``±size.randomize`` around their
 nominal values (`toolphys.evaluate.dataset.randomize_material`, one seed per trial), through the
@@ -111,8 +118,8 @@ def plan_strategies(robot, *, goal, size: ExperimentSize, executor=None, seed: i
     parts = candidate_parts(hammer, size.max_parts)
     for mode in (m for m in ("two_step", "in_ocp") if m in planners):
         found = (best or {}).get(mode)
-        if found is None:
-            found = search(robot, hammer, goal, executor=executor, affordances=parts, functionals=parts,
+        if found is None or found.functional != hammer.human_strike:
+            found = search(robot, hammer, goal, executor=executor, affordances=parts, functionals=[hammer.human_strike],
                            rolls=size.rolls, goal_mode=mode, knots=size.knots, seed=seed,
                            compile=size.compile).strategies[0]
         out[mode] = found
@@ -155,7 +162,8 @@ def success_rates(*, out, goals: dict | None = None, size: ExperimentSize | None
     size : `ExperimentSize`.  executor, workers, address : `toolphys.parallel.make_executor`.
     seed : seeds the trials' materials.
     strategies : ``{(robot, planner): Strategy}`` already planned (e.g. Fig. 6a's best as
-        ``(robot, "in_ocp")``); the rest are planned here.
+        ``(robot, "in_ocp")``); the rest are planned here, and so are ours when the given one
+        strikes with another part than the demonstrations' (module docstring).
     planners : the planners compared (a subset of `PLANNERS`, in its order).
     """
     import time
@@ -186,7 +194,7 @@ def success_rates(*, out, goals: dict | None = None, size: ExperimentSize | None
         best = {mode: given[(name, mode)] for mode in ("two_step", "in_ocp") if (name, mode) in given}
         planned = plan_strategies(robot, goal=goal, size=size, seed=seed, best=best, planners=planners)
         for planner in (p for p in PLANNERS if p in planners):
-            strategy = given.get((name, planner), planned[planner])
+            strategy = planned[planner] if planner in ("two_step", "in_ocp") else given.get((name, planner), planned[planner])
             plans[(name, planner)] = strategy
             stem = f"{name}-{planner}"
             strategy.save(folder / stem)
