@@ -87,3 +87,49 @@ def test_the_pipeline_learns_a_downward_strike_from_the_walnut_dataset(walnut):
     assert goal.v_tool[2] < 0 and abs(goal.v_tool[2]) > 0.9 * goal.speed  # downward
     speeds = cracked["action.velocity"].to_numpy()
     assert speeds.min() <= goal.speed <= walnut["action.velocity"].max()
+
+
+@pytest.fixture(scope="module")
+def carrot():
+    return load_dataset("carrot", lazy=False)
+
+
+def test_the_carrot_dataset_holds_every_demonstration_with_every_variable(carrot):
+    from toolphys.assets import load_target
+    from toolphys.assets.task import load_task
+
+    demos = sorted(p.stem for p in (demos_dir() / "carrot").glob("carrot-*.parquet"))
+    assert sorted(carrot["demo"]) == demos and set(carrot["status"]) == {"ok"}
+    for v in REGISTRY:  # the knife has a blade: its angle to the cut plane too
+        assert v.name in carrot.columns, v.name
+    assert set(carrot["effect"]) <= {"uncut", "cut"} and set(carrot["observed_effect"]) == {"uncut", "cut"}
+    manifest = json.loads((shipped_datasets()["carrot"] / "dataset.json").read_text())
+    assert manifest["command"].startswith("python -m toolphys.run dataset --task carrot")
+    task = load_task("carrot")
+    material = task.material or load_target(task.target).material  # what simulate uses (toolphys.sim.simulate)
+    assert set(carrot["material.E"]) == {material.E}
+    assert set(carrot["material.fracture_stretch"]) == {material.fracture_stretch}
+
+
+def test_a_knife_rolled_about_its_edge_meets_less_force(carrot):
+    """Physics of the data: the further the blade leans out of the cut plane, the less the carrot
+    resists it (the flat presses the round carrot aside instead of the edge pressing into it): the
+    peak contact force falls with the blade angle at contact (rank correlation)."""
+    angle = carrot["action.orientation.blade"].rank().to_numpy()
+    force = carrot["simulation.contact_force"].rank().to_numpy()
+    assert np.corrcoef(angle, force)[0, 1] < -0.5
+
+
+def test_an_upright_knife_cuts_the_carrot_more_often_than_a_rolled_one(carrot):
+    """Issue 4, the carrot half: the labels people gave (blade within 30° of the cut plane and at
+    least 0.3 m/s → cut, data/demos/carrot/labels.toml) are reproduced more often than answering
+    "uncut" every time would, and the simulated cut follows the blade angle: chops with the blade
+    within the labels' angle cut more often than chops rolled further. (The calibration reached
+    70 %, not the 80 % asked: see data/targets/carrot_coarse/material.toml.)"""
+    from toolphys.assets.demo_generator import load_label_rule
+
+    agreement = (carrot["observed_effect"] == carrot["effect"]).mean()
+    assert agreement > (carrot["observed_effect"] == "uncut").mean()
+    aligned = carrot["action.orientation.blade"] < load_label_rule("carrot")["max_blade_angle"]
+    cut = (carrot["effect"] == "cut").to_numpy()
+    assert cut[aligned.to_numpy()].mean() > cut[~aligned.to_numpy()].mean()
