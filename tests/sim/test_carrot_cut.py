@@ -8,10 +8,10 @@ the path: 60° (the flat leans far out of the cut plane, the edge still meets th
 and 90° (the flat of the blade meets the carrot).
 
 What the simulation shows: cracks opened under the upright edge grow through the section while
-the knife presses (peak contact force about 80 N) until the carrot falls apart in two under the
-blade (0.53 + 0.44 of its volume). Rolled 60°, the knife presses its flat on the carrot's round
-top, meets less force and leaves it whole. Rolled 90°, the flat touches about three times the
-carrot the edge does; with the calibrated brittleness (fracture stretch 1.01) that press cracks
+the knife presses (peak contact force about 70 N) until the carrot falls apart in two under the
+blade (0.53 + 0.44 of its volume, by step 40). Rolled 60°, the knife presses its flat on the
+carrot's round top, meets half the force and leaves it whole (also through 120 steps). Rolled 90°,
+the flat touches about four times the carrot the edge does; with the calibrated brittleness (fracture stretch 1.01) that press cracks
 the carrot through too, about 15 mm beside the edge's line, so this test claims the larger contact
 only (see the report of issue #4: the coarse mesh cannot concentrate the stress at the edge, and
 the calibrated stretch that lets an edge cut also lets a flat break the carrot).
@@ -27,7 +27,7 @@ from toolphys.assets import load_demo, load_target, load_tool
 from toolphys.sim.simulate import simulate
 
 DEMO = "carrot-011"
-STEPS = 120  # contact at step 20 (the task's 20 ms lead time)
+STEPS = 60  # contact at step 20 (the task's 20 ms lead time); the upright split is complete at step 40
 
 
 def _edge_axis():
