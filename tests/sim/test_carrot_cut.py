@@ -11,10 +11,11 @@ What the simulation shows: cracks opened under the upright edge grow through the
 the knife presses (peak contact force about 70 N) until the carrot falls apart in two under the
 blade (0.53 + 0.44 of its volume, by step 40). Rolled 60°, the knife presses its flat on the
 carrot's round top, meets half the force and leaves it whole (also through 120 steps). Rolled 90°,
-the flat touches about four times the carrot the edge does; with the calibrated brittleness (fracture stretch 1.01) that press cracks
-the carrot through too, about 15 mm beside the edge's line, so this test claims the larger contact
-only (see the report of issue #4: the coarse mesh cannot concentrate the stress at the edge, and
-the calibrated stretch that lets an edge cut also lets a flat break the carrot).
+the flat touches about four times the carrot the edge does; with the calibrated brittleness
+(fracture stretch 1.01) that press cracks the carrot through too, about 15 mm beside the edge's
+line, so this test claims the larger contact only (see the report of issue #4: the coarse mesh
+cannot concentrate the stress at the edge, and the calibrated stretch that lets an edge cut also
+lets a flat break the carrot).
 """
 
 import dataclasses
