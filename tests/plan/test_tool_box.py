@@ -26,3 +26,17 @@ def test_the_box_is_tight_along_its_axes():
     for axis in axes:
         along_c, along_v = (corners - centre) @ axis, (vertices - centre) @ axis
         np.testing.assert_allclose([along_c.min(), along_c.max()], [along_v.min(), along_v.max()], atol=1e-9)
+
+
+def test_the_planner_computes_a_tools_box_once_and_again_for_another_mesh():
+    import dataclasses
+
+    from toolphys.assets.robots import load_robot
+    from toolphys.plan import Planner
+
+    planner, hammer = Planner(load_robot("ur5"), knots=4), load_tool("hammer")
+    first = planner.tool_box(hammer)
+    assert planner.tool_box(hammer) is first
+    np.testing.assert_array_equal(first, tool_box_corners(hammer))
+    longer = dataclasses.replace(hammer, mesh=hammer.mesh.copy().apply_scale(2.0))
+    np.testing.assert_allclose(planner.tool_box(longer), 2.0 * first, atol=1e-9)
