@@ -49,23 +49,26 @@ def test_the_calibrated_walnut_reproduces_the_observed_labels(walnut):
     assert (walnut["observed_effect"] == walnut["effect"]).mean() >= 0.8
 
 
-def test_the_command_regenerates_a_trial(walnut, tmp_path):
+@pytest.mark.parametrize("task", ["walnut", "carrot"])
+def test_the_command_regenerates_a_trial(task, tmp_path):
     """The manifest's command, run in a fresh process for its first trial, gives the same row:
     the same labels, pieces and parameters exactly, every feature to 1e-6 relative.
 
-    Bit for bit on a quiet machine; with the cores busy (as in this test session) the sparse
-    solver's threading has moved the features of this 200-step strike by up to 1e-10 relative.
+    Bit for bit on a quiet machine; with the cores busy (as in this test session) the walnut's
+    200-step strike has come out with features moved by up to 1e-10 relative (the cause is not
+    known: the sparse solver runs on one thread).
     """
     import subprocess
     import sys
 
+    shipped = load_dataset(task, lazy=False)
     out = tmp_path / "again"
-    subprocess.run([sys.executable, "-m", "toolphys.run", "dataset", "--task", "walnut", "--seed", "0", "--limit", "1",
+    subprocess.run([sys.executable, "-m", "toolphys.run", "dataset", "--task", task, "--seed", "0", "--limit", "1",
                     "--workers", "1", "--no-traces", "--quiet", "--out", str(out)], check=True, capture_output=True)
     again = load_dataset(out, lazy=False)
     assert again.height == 1
     row = again.row(0, named=True)
-    stored = walnut.filter(pl.col("trial_id") == row["trial_id"]).row(0, named=True)
+    stored = shipped.filter(pl.col("trial_id") == row["trial_id"]).row(0, named=True)
     exact = [k for k, v in stored.items() if not isinstance(v, float) or k.startswith(("material.", "effect.pieces"))]
     assert {k: row[k] for k in exact} == {k: stored[k] for k in exact}
     floats = [k for k in stored if k not in exact]
