@@ -98,7 +98,8 @@ def plan_strategies(robot, *, goal, size: ExperimentSize, executor=None, seed: i
                     best: dict | None = None, planners=PLANNERS) -> dict:
     """The strategies of ``planners`` for one robot: ``{planner: Strategy}`` (module docstring).
 
-    ``best`` may hold already searched ``{"two_step" | "in_ocp": Strategy}`` for this goal.
+    ``best`` may hold strategies already planned for this goal, ``{planner: Strategy}``; they are
+    kept, except ours when they strike with another part than the demonstrations'.
     """
     import numpy as np
 
@@ -110,19 +111,17 @@ def plan_strategies(robot, *, goal, size: ExperimentSize, executor=None, seed: i
     walnut = load_target(size.target)
     planner = Planner(robot, knots=size.knots, compile=size.compile)
     centre = robot.workspace.target_position + np.array([0.0, 0.0, 0.5 * target_top(walnut)])
-    out = {}
-    if "kinematic" in planners:
+    out = {p: s for p, s in (best or {}).items()
+           if p in planners and (p in ("kinematic", "mimic") or s.functional == hammer.human_strike)}
+    if "kinematic" in planners and "kinematic" not in out:
         out["kinematic"] = kinematic_planner(robot, hammer, centre, knots=size.knots, planner=planner, seed=seed)
-    if "mimic" in planners:
+    if "mimic" in planners and "mimic" not in out:
         out["mimic"] = mimic_human(robot, hammer, demo or mimicked_demo(), goal=goal, knots=size.knots, planner=planner)
     parts = candidate_parts(hammer, size.max_parts)
-    for mode in (m for m in ("two_step", "in_ocp") if m in planners):
-        found = (best or {}).get(mode)
-        if found is None or found.functional != hammer.human_strike:
-            found = search(robot, hammer, goal, executor=executor, affordances=parts, functionals=[hammer.human_strike],
+    for mode in (m for m in ("two_step", "in_ocp") if m in planners and m not in out):
+        out[mode] = search(robot, hammer, goal, executor=executor, affordances=parts, functionals=[hammer.human_strike],
                            rolls=size.rolls, goal_mode=mode, knots=size.knots, seed=seed,
                            compile=size.compile).strategies[0]
-        out[mode] = found
     return out
 
 
@@ -191,10 +190,10 @@ def success_rates(*, out, goals: dict | None = None, size: ExperimentSize | None
     for name in size.robots:
         robot = load_robot(name)
         goal = goals.setdefault(name, strike_goal(robot, load_target("walnut")))
-        best = {mode: given[(name, mode)] for mode in ("two_step", "in_ocp") if (name, mode) in given}
+        best = {planner: given[(name, planner)] for planner in PLANNERS if (name, planner) in given}
         planned = plan_strategies(robot, goal=goal, size=size, seed=seed, best=best, planners=planners)
         for planner in (p for p in PLANNERS if p in planners):
-            strategy = planned[planner] if planner in ("two_step", "in_ocp") else given.get((name, planner), planned[planner])
+            strategy = planned[planner]
             plans[(name, planner)] = strategy
             stem = f"{name}-{planner}"
             strategy.save(folder / stem)
