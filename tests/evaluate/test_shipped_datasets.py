@@ -18,15 +18,27 @@ def walnut():
     return load_dataset("walnut", lazy=False)
 
 
-def test_the_walnut_dataset_holds_every_demonstration_with_every_variable(walnut):
-    demos = sorted(p.stem for p in (demos_dir() / "walnut").glob("walnut-*.parquet"))
-    assert sorted(walnut["demo"]) == demos and set(walnut["status"]) == {"ok"}
-    assert list(walnut.columns[: len(PARAMETER_COLUMNS)]) == list(PARAMETER_COLUMNS)
+@pytest.mark.parametrize("task", ["walnut", "carrot"])
+def test_a_shipped_dataset_holds_every_demonstration_with_every_variable(task):
+    """Every demonstration simulated, the parameters first, every registry variable (the blade's
+    angle only for the knife), the task's effects, its calibrated material and its command."""
+    from toolphys.assets import load_target, load_tool
+    from toolphys.assets.task import load_task
+
+    frame, spec = load_dataset(task, lazy=False), load_task(task)
+    demos = sorted(p.stem for p in (demos_dir() / task).glob(f"{task}-*.parquet"))
+    assert sorted(frame["demo"]) == demos and set(frame["status"]) == {"ok"}
+    assert list(frame.columns[: len(PARAMETER_COLUMNS)]) == list(PARAMETER_COLUMNS)
+    blade = load_tool(spec.tool).blade
     for v in REGISTRY:
-        if not v.blade_only:
-            assert v.name in walnut.columns, v.name
-    manifest = json.loads((shipped_datasets()["walnut"] / "dataset.json").read_text())
-    assert manifest["command"].startswith("python -m toolphys.run dataset --task walnut")
+        if blade or not v.blade_only:
+            assert v.name in frame.columns, v.name
+    assert set(frame["effect"]) <= set(spec.effects) and set(frame["observed_effect"]) == set(spec.effects)
+    material = spec.material or load_target(spec.target).material  # what simulate uses (toolphys.sim.simulate)
+    assert set(frame["material.E"]) == {material.E}
+    assert set(frame["material.fracture_stretch"]) == {material.fracture_stretch}
+    manifest = json.loads((shipped_datasets()[task] / "dataset.json").read_text())
+    assert manifest["command"].startswith(f"python -m toolphys.run dataset --task {task}")
 
 
 def test_the_struck_walnut_breaks_more_the_faster_the_strike(walnut):
@@ -95,23 +107,6 @@ def test_the_pipeline_learns_a_downward_strike_from_the_walnut_dataset(walnut):
 @pytest.fixture(scope="module")
 def carrot():
     return load_dataset("carrot", lazy=False)
-
-
-def test_the_carrot_dataset_holds_every_demonstration_with_every_variable(carrot):
-    from toolphys.assets import load_target
-    from toolphys.assets.task import load_task
-
-    demos = sorted(p.stem for p in (demos_dir() / "carrot").glob("carrot-*.parquet"))
-    assert sorted(carrot["demo"]) == demos and set(carrot["status"]) == {"ok"}
-    for v in REGISTRY:  # the knife has a blade: its angle to the cut plane too
-        assert v.name in carrot.columns, v.name
-    assert set(carrot["effect"]) <= {"uncut", "cut"} and set(carrot["observed_effect"]) == {"uncut", "cut"}
-    manifest = json.loads((shipped_datasets()["carrot"] / "dataset.json").read_text())
-    assert manifest["command"].startswith("python -m toolphys.run dataset --task carrot")
-    task = load_task("carrot")
-    material = task.material or load_target(task.target).material  # what simulate uses (toolphys.sim.simulate)
-    assert set(carrot["material.E"]) == {material.E}
-    assert set(carrot["material.fracture_stretch"]) == {material.fracture_stretch}
 
 
 def test_a_knife_rolled_about_its_edge_meets_less_force(carrot):
