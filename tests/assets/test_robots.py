@@ -58,6 +58,26 @@ def test_base_placement_is_baked_into_the_model(robot):
     assert data.oMi[first].translation[2] > robot.base_placement[2, 3] - 0.05
 
 
+def test_a_pickled_robot_leaves_its_visual_meshes_behind_and_keeps_its_dynamics(robot):
+    import pickle
+
+    blob = pickle.dumps(robot)
+    assert robot.visual_model is not None  # the caller's robot keeps its meshes
+    assert len(blob) < 1_000_000  # the meshes alone pickle to 177–758 MB
+    copy = pickle.loads(blob)
+    assert copy.visual_model is None
+    np.testing.assert_array_equal(copy.q0, robot.q0)
+    np.testing.assert_array_equal(copy.tau_max, robot.tau_max)
+    np.testing.assert_array_equal(copy.workspace.target_position, robot.workspace.target_position)
+    q, v, a = (np.random.default_rng(k).uniform(-1, 1, robot.dof) for k in range(3))
+    datas = [r.model.createData() for r in (robot, copy)]
+    taus = [pin.rnea(r.model, d, q, v, a) for r, d in zip((robot, copy), datas, strict=True)]
+    np.testing.assert_array_equal(taus[0], taus[1])
+    ee = robot.model.getFrameId(robot.ee_frame)
+    poses = [pin.updateFramePlacement(r.model, d, ee).homogeneous for r, d in zip((robot, copy), datas, strict=True)]
+    np.testing.assert_array_equal(poses[0], poses[1])
+
+
 def test_workspace_target_reachable_by_ik(robot):
     """A 'tool' of zero length: the gripper itself must reach 0.15 m above the target."""
     from toolphys.plan.chain import Chain

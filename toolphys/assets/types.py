@@ -169,6 +169,10 @@ class Robot:
     q_min, q_max (rad or m), v_max (rad/s or m/s), tau_max (N m or N): per joint, shape (nv,).
     q0 : initial configuration.  base_placement : 4×4 world ← base.
     visual_model : ``pinocchio.GeometryModel`` of the visual meshes, or None.
+
+    A pickled robot (a job sent to a worker process, a cached result) carries no visual model:
+    its meshes pickle to 0.2–0.8 GB (UR5 177 MB, Baxter 758 MB: 2.5–14 s to pickle, per job),
+    and only the recordings, drawn in the calling process, use them. `load_robot` gives them back.
     """
 
     name: str
@@ -187,3 +191,6 @@ class Robot:
     @property
     def dof(self) -> int:
         return int(self.model.nv)
+
+    def __getstate__(self) -> dict:
+        return {**self.__dict__, "visual_model": None}
