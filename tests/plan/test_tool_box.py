@@ -1,5 +1,5 @@
-"""The tool's oriented bounding box holds the whole tool: its lowest corner is never above the
-tool's lowest point, however the tool is turned."""
+"""The tool's box holds the whole tool: its lowest corner is never above the tool's lowest point,
+however the tool is turned; aligned with the striking part, it is exact along the part's normal."""
 
 import numpy as np
 import pytest
@@ -12,31 +12,51 @@ from toolphys.plan.tool_box import tool_box_corners
 @pytest.mark.parametrize("name", ["hammer", "knife", "mug", "toy_duck"])
 def test_the_lowest_box_corner_bounds_the_tool_from_below_in_any_orientation(name):
     tool = load_tool(name)
-    corners, vertices = tool_box_corners(tool), np.asarray(tool.mesh.vertices)
-    for R in Rotation.random(50, random_state=0).as_matrix():
-        assert (corners @ R.T)[:, 2].min() <= (vertices @ R.T)[:, 2].min() + 1e-9
+    vertices = np.asarray(tool.mesh.vertices)
+    for part in tool.parts:
+        corners = tool_box_corners(tool, part)
+        for R in Rotation.random(20, random_state=part.index).as_matrix():
+            assert (corners @ R.T)[:, 2].min() <= (vertices @ R.T)[:, 2].min() + 1e-9
 
 
-def test_the_box_is_tight_along_its_axes():
-    """Each face of the box touches the tool (a minimum-volume box, not a loose one)."""
-    tool = load_tool("hammer")
-    corners, vertices = tool_box_corners(tool), np.asarray(tool.mesh.vertices)
-    centre = corners.mean(axis=0)
-    axes = np.linalg.svd(corners - centre)[2]
-    for axis in axes:
-        along_c, along_v = (corners - centre) @ axis, (vertices - centre) @ axis
-        np.testing.assert_allclose([along_c.min(), along_c.max()], [along_v.min(), along_v.max()], atol=1e-9)
+@pytest.mark.parametrize("name", ["hammer", "knife", "rock"])
+def test_every_face_of_the_box_touches_the_tool(name):
+    """Along each axis of the part's frame the box spans exactly the mesh: no loose face."""
+    tool = load_tool(name)
+    vertices = np.asarray(tool.mesh.vertices)
+    for part in tool.parts:
+        corners = tool_box_corners(tool, part)
+        for axis in np.asarray(part.frame)[:3, :3].T:
+            np.testing.assert_allclose([(corners @ axis).min(), (corners @ axis).max()],
+                                       [(vertices @ axis).min(), (vertices @ axis).max()], atol=1e-12)
 
 
-def test_the_planner_computes_a_tools_box_once_and_again_for_another_mesh():
+def test_with_the_knifes_edge_pointing_down_its_lowest_corner_is_the_edge():
+    """The cut the carrot needs: edge first, its normal straight down. The box's lowest corner is
+    level with the edge's centre, the knife's lowest point (its minimum-volume box reaches
+    21.6 mm lower, below the 14.5 mm-high carrot's table)."""
+    knife = load_tool("knife")
+    edge = next(p for p in knife.parts if p.name == knife.human_strike)
+    down = Rotation.align_vectors([[0.0, 0.0, -1.0]], [edge.normal])[0].as_matrix()
+    for spin in np.linspace(0.0, 2 * np.pi, 7):
+        R = Rotation.from_rotvec([0.0, 0.0, spin]).as_matrix() @ down
+        lowest_corner = (tool_box_corners(knife, edge) @ R.T)[:, 2].min()
+        assert lowest_corner == pytest.approx((R @ edge.center)[2], abs=1e-9)
+        assert lowest_corner == pytest.approx((np.asarray(knife.mesh.vertices) @ R.T)[:, 2].min(), abs=1e-9)
+
+
+def test_the_planner_computes_a_box_once_per_part_and_again_for_another_mesh():
     import dataclasses
 
     from toolphys.assets.robots import load_robot
     from toolphys.plan import Planner
 
     planner, hammer = Planner(load_robot("ur5"), knots=4), load_tool("hammer")
-    first = planner.tool_box(hammer)
-    assert planner.tool_box(hammer) is first
-    np.testing.assert_array_equal(first, tool_box_corners(hammer))
+    face, butt = hammer.parts[6], hammer.parts[1]
+    first = planner.tool_box(hammer, face)
+    assert planner.tool_box(hammer, face) is first
+    np.testing.assert_array_equal(first, tool_box_corners(hammer, face))
+    np.testing.assert_array_equal(planner.tool_box(hammer, butt), tool_box_corners(hammer, butt))
     longer = dataclasses.replace(hammer, mesh=hammer.mesh.copy().apply_scale(2.0))
-    np.testing.assert_allclose(planner.tool_box(longer), 2.0 * first, atol=1e-9)
+    assert not np.allclose(planner.tool_box(longer, face), first)
+    np.testing.assert_array_equal(planner.tool_box(longer, face), tool_box_corners(longer, face))

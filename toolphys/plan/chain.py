@@ -8,7 +8,7 @@ functions (and one NLP built from them) serves every (affordance, functional, ro
   joint frame (kg, m, kg m²), as `toolphys.plan.vkc.VKC.payload_values` gives it;
 * ``functional`` (12,): the joint ← functional placement, rotation column-major then
   translation, as `functional_values` gives it;
-* ``box`` (24,): the eight corners of the tool's oriented bounding box in the joint frame (m),
+* ``box`` (24,): the corners of the tool's box aligned with the striking part, joint frame (m),
   corner by corner, as `toolphys.plan.vkc.VKC.box_values` gives it.
 """
 

@@ -17,7 +17,7 @@ constraint qualification fails and IPOPT needs 50–150 iterations or stops with
     n_f·e₁ = sin d_tool cos φ,   n_f·e₂ = sin d_tool sin φ,   cos d_tool (n_f·v̂) ≥ 0
 
 whose Jacobian has full rank at every ``d_tool``. ``z_box`` are the heights of the corners of the
-tool's oriented bounding box (`toolphys.plan.tool_box`): no part of the tool is below the table.
+tool's box aligned with the striking part (`toolphys.plan.tool_box`): no part of the tool is below the table.
 
 IPOPT keeps the feasible solution of least objective whose goal velocity respects the
 joint speed limits. The first seed is the reference pose itself; since the objective is the

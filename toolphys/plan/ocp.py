@@ -23,7 +23,7 @@ whose Jacobian has full rank at every ``d_tool`` (``φ`` is fixed when ``sin d_t
 
 ``c_t`` is the target's centre on the table and ``r_t = |p_g − c_t|``, so the functional part
 approaches the contact from outside the target. ``z_box`` are the heights of the eight corners of
-the tool's oriented bounding box (`toolphys.plan.tool_box`), so no part of the tool (a hammer's
+the tool's box aligned with the striking part (`toolphys.plan.tool_box`), so no part of the tool (a hammer's
 head swinging under its handle, say) passes below the table. Both transcriptions impose the same discrete
 dynamics, so their optima coincide up to solver tolerance. Default weights make the cost
 dimensionless per second: ``W_q̇ = diag(1/v_max²)``, ``W_u = diag(1/τ_max²)``, ``w_T = 1``.

@@ -70,15 +70,15 @@ class Planner:
         self.chain = Chain(robot)
         self.ik = GoalIK(self.chain, compile=bool(ocp_options.get("compile", False)))
         self._ocps: dict[str, OCP] = {}
-        self._boxes: dict[str, tuple] = {}
+        self._boxes: dict[tuple, tuple] = {}
 
-    def tool_box(self, tool) -> np.ndarray:
-        """(8, 3) corners of ``tool``'s oriented bounding box (`toolphys.plan.tool_box`), computed
-        once per tool mesh (up to 0.1 s for a detailed mesh, against ~0.1 s per solve)."""
-        mesh, corners = self._boxes.get(tool.name, (None, None))
+    def tool_box(self, tool, part) -> np.ndarray:
+        """(8, 3) corners of the box around ``tool`` aligned with ``part`` (`toolphys.plan.tool_box`),
+        computed once per tool mesh and part."""
+        mesh, corners = self._boxes.get((tool.name, part.name), (None, None))
         if mesh is not tool.mesh:
-            corners = tool_box_corners(tool)
-            self._boxes[tool.name] = (tool.mesh, corners)
+            corners = tool_box_corners(tool, part)
+            self._boxes[(tool.name, part.name)] = (tool.mesh, corners)
         return corners
 
     def ocp(self, goal_mode: str) -> OCP:
@@ -120,7 +120,7 @@ class Planner:
         except ToolphysError as exc:
             return self._strategy(tool, names, grasp_roll, goal_mode, goal, f"invalid: {exc}", None, None, {})
         names = (vkc.affordance.name, vkc.functional.name)
-        payload, fvals, box = vkc.payload_values(), functional_values(vkc), vkc.box_values(self.tool_box(tool))
+        payload, fvals, box = vkc.payload_values(), functional_values(vkc), vkc.box_values(self.tool_box(tool, vkc.functional))
         ik = self.ik.solve(fvals, box, goal, n_seeds=self.ik_seeds, seed=seed)
         if not ik.success and (goal_mode == "two_step" or ik.message.startswith("unreachable")):
             return self._strategy(tool, names, grasp_roll, goal_mode, goal, ik.message, None, vkc, {})

@@ -87,10 +87,10 @@ class VKC:
         return np.array([self.tool.mass, *com, I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2]])
 
     def box_values(self, corners: np.ndarray | None = None) -> np.ndarray:
-        """The (24,) corners of the tool's oriented bounding box in the joint frame (m), corner by
-        corner (`toolphys.plan.tool_box`): the points the planner keeps above the table.
-        ``corners``: the (8, 3) box in the tool frame when already computed."""
-        corners = tool_box_corners(self.tool) if corners is None else np.asarray(corners, float)
+        """The (24,) corners of the tool's box aligned with the functional part, in the joint frame
+        (m), corner by corner (`toolphys.plan.tool_box`): the points the planner keeps above the
+        table. ``corners``: the (8, 3) box in the tool frame when already computed."""
+        corners = tool_box_corners(self.tool, self.functional) if corners is None else np.asarray(corners, float)
         return (corners @ self.joint_T_tool[:3, :3].T + self.joint_T_tool[:3, 3]).ravel()
 
 
