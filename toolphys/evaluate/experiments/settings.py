@@ -70,8 +70,7 @@ class ExperimentSize:
         """Every experiment at a size that runs in minutes (three parts per tool, coarse walnut,
         short trials), with the full run's four grasp rolls: the right hand's power grip on the
         hammer's handle is 3π/2 (Fig. 4's person), and the UR5's cheapest face strike (Table I's
-        ours) is at π, which neither 0 nor 3π/2 can stand in for (its face strikes there are
-        infeasible)."""
+        ours) is at π."""
         return cls(max_parts=3, knots=40, trials=4, steps=45, target="walnut_coarse",
                    tools=("axe", "frying_pan", "hammer", "mallet", "mug", "pliers", "rock", "spatula", "toy_duck",
                           "wrench"))
