@@ -5,9 +5,9 @@ test_human_grip.py), the cheapest strike of the whole hammer is with the head's 
 grip's roll: the other striking parts and rolls either cannot reach the walnut or cost more. The
 strategy is then checked independently of the planner with pinocchio.
 
-Over every grasp part the person's strategy is *not* among the cheapest in this model (at 20
-knots, 17th of 39 valid strategies, total 0.381 against 0.281 for holding the handle under the
-head and striking with the butt p1): strikes along the handle's axis (the butt, the head's end
+Over every grasp part the person's strategy is *not* among the cheapest in this model (Fig. 4 at
+full size, 40 knots: 16th of 40 valid strategies, total 0.367 against 0.277 for holding the handle
+under the head, p4, and striking with the butt, p1): strikes along the handle's axis (the butt, the head's end
 p5) cost less, because at the walnut the face strike needs the arm nearly straight (elbow at
 30°), where shoulder and elbow barely move the face downwards, so the face's speed comes from the
 wrist at its 12 rad/s limits. The ranking asserted here is therefore the one among the person's
