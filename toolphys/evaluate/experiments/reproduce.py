@@ -91,7 +91,8 @@ def reproduce(out, size: ExperimentSize | None = None, *, executor: str = "local
             if key == "unconventional_tools":
                 best = results["mimic_vs_best"]
                 searches = {(r, "hammer"): found for r, found in best.searches.items() if "hammer" in size.tools}
-                return ex.unconventional_tools(goals=best.goals, size=size, executor=pool, seed=seed, searches=searches)
+                return ex.unconventional_tools(goals=best.goals, size=size, executor=pool, seed=seed, searches=searches,
+                                             progress=progress)
             if key == "carrot_cutting":
                 return ex.carrot_cutting(size=size, executor=pool, seed=seed)
             best = results["mimic_vs_best"]

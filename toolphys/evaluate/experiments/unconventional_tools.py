@@ -44,12 +44,14 @@ class UnconventionalTools:
 
 
 def unconventional_tools(*, goals: dict | None = None, size: ExperimentSize | None = None, executor=None,
-                         seed: int = 0, searches: dict | None = None) -> UnconventionalTools:
+                         seed: int = 0, searches: dict | None = None, progress: bool = False) -> UnconventionalTools:
     """Search every object of ``size.tools`` for each robot of ``size.robots`` (module docstring).
 
     ``searches`` may hold ``{(robot, tool): SearchResult}`` already computed for these goals.
+    ``progress`` shows a bar over the (robot, object) searches.
     """
     import polars as pl
+    from tqdm import tqdm
 
     from toolphys.assets import load_robot, load_target, load_tool
     from toolphys.plan import search
@@ -59,16 +61,19 @@ def unconventional_tools(*, goals: dict | None = None, size: ExperimentSize | No
     goals = dict(goals or {})
     done = dict(searches or {})
     rows = []
+    bar = tqdm(total=len(size.robots) * len(size.tools), desc="Fig. 7 objects", unit="object", disable=not progress)
     for robot_name in size.robots:
         robot = load_robot(robot_name)
         goal = goals.setdefault(robot_name, strike_goal(robot, walnut))
         for tool_name in size.tools:
             key = (robot_name, tool_name)
+            bar.set_postfix_str(f"{robot_name} {tool_name}")
             if key not in done:
                 tool = load_tool(tool_name)
                 parts = candidate_parts(tool, size.max_parts)
                 done[key] = search(robot, tool, goal, executor=executor, affordances=parts, functionals=parts,
                                    rolls=size.rolls, knots=size.knots, seed=seed, compile=size.compile)
+            bar.update()
             found = done[key]
             best = found.strategies[0].row()
             valid = sum(s.ok for s in found.strategies)
@@ -76,6 +81,7 @@ def unconventional_tools(*, goals: dict | None = None, size: ExperimentSize | No
                          **{k: best[k] for k in ("affordance", "functional", "grasp_roll", "status", "C_u", "C_qdot",
                                                  "T", "total")},
                          "valid": valid, "searched": len(found.strategies)})
+    bar.close()
     table = pl.DataFrame(rows)
     table = table.with_columns(
         pl.when(pl.col("status") == "ok").then(pl.col("total")).otherwise(float("inf")).alias("_key")
