@@ -187,7 +187,7 @@ def test_the_tool_box_keeps_the_whole_tool_above_the_table(monkeypatch):
     assert boxed.ok, boxed.status
     lowest_boxed = _lowest_tool_point(boxed.vkc, boxed.trajectory["q"])
     assert lowest_boxed.min() >= table - 1e-7
-    monkeypatch.setattr(VKC, "box_values", lambda self, corners=None: np.tile(self.joint_T_tool[:3, 3], 8))
+    monkeypatch.setattr(VKC, "box_values", lambda self: np.tile(self.joint_T_tool[:3, 3], 8))
     unboxed = planner.solve(hammer, "p6", "p3", strike, grasp_roll=1.5 * np.pi)
     assert unboxed.ok, unboxed.status
     assert _lowest_tool_point(unboxed.vkc, unboxed.trajectory["q"]).min() < table

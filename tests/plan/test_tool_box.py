@@ -43,20 +43,3 @@ def test_with_the_knifes_edge_pointing_down_its_lowest_corner_is_the_edge():
         lowest_corner = (tool_box_corners(knife, edge) @ R.T)[:, 2].min()
         assert lowest_corner == pytest.approx((R @ edge.center)[2], abs=1e-9)
         assert lowest_corner == pytest.approx((np.asarray(knife.mesh.vertices) @ R.T)[:, 2].min(), abs=1e-9)
-
-
-def test_the_planner_computes_a_box_once_per_part_and_again_for_another_mesh():
-    import dataclasses
-
-    from toolphys.assets.robots import load_robot
-    from toolphys.plan import Planner
-
-    planner, hammer = Planner(load_robot("ur5"), knots=4), load_tool("hammer")
-    face, butt = hammer.parts[6], hammer.parts[1]
-    first = planner.tool_box(hammer, face)
-    assert planner.tool_box(hammer, face) is first
-    np.testing.assert_array_equal(first, tool_box_corners(hammer, face))
-    np.testing.assert_array_equal(planner.tool_box(hammer, butt), tool_box_corners(hammer, butt))
-    longer = dataclasses.replace(hammer, mesh=hammer.mesh.copy().apply_scale(2.0))
-    assert not np.allclose(planner.tool_box(longer, face), first)
-    np.testing.assert_array_equal(planner.tool_box(longer, face), tool_box_corners(longer, face))

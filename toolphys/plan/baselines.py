@@ -197,7 +197,7 @@ def kinematic_planner(robot, tool, contact_point, *, affordance=None, functional
     planner = planner or Planner(robot, knots=knots)
     vkc = build_vkc(robot, tool, affordance, functional, grasp_roll)
     down = GoalSpec(contact_point, planner.chain.dynamics.gravity / np.linalg.norm(planner.chain.dynamics.gravity), 0.0)
-    ik = planner.ik.solve(functional_values(vkc), vkc.box_values(planner.tool_box(tool, vkc.functional)), down, n_seeds=planner.ik_seeds, seed=seed)
+    ik = planner.ik.solve(functional_values(vkc), vkc.box_values(), down, n_seeds=planner.ik_seeds, seed=seed)
     if not np.isfinite(ik.position_error):
         empty = np.zeros((0, robot.dof))
         return Strategy(robot=robot.name, tool=tool.name, affordance=vkc.affordance.name, functional=vkc.functional.name,

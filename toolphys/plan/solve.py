@@ -24,7 +24,6 @@ from toolphys.plan.chain import Chain, functional_values
 from toolphys.plan.ik import GoalIK
 from toolphys.plan.ocp import GOAL_MODES, OCP, OCPResult
 from toolphys.plan.strategy import Strategy
-from toolphys.plan.tool_box import tool_box_corners
 from toolphys.plan.vkc import build_vkc
 
 __all__ = ["Planner", "solve", "limit_violations"]
@@ -70,16 +69,6 @@ class Planner:
         self.chain = Chain(robot)
         self.ik = GoalIK(self.chain, compile=bool(ocp_options.get("compile", False)))
         self._ocps: dict[str, OCP] = {}
-        self._boxes: dict[tuple, tuple] = {}
-
-    def tool_box(self, tool, part) -> np.ndarray:
-        """(8, 3) corners of the box around ``tool`` aligned with ``part`` (`toolphys.plan.tool_box`),
-        computed once per tool mesh and part."""
-        mesh, corners = self._boxes.get((tool.name, part.name), (None, None))
-        if mesh is not tool.mesh:
-            corners = tool_box_corners(tool, part)
-            self._boxes[(tool.name, part.name)] = (tool.mesh, corners)
-        return corners
 
     def ocp(self, goal_mode: str) -> OCP:
         """The OCP for ``goal_mode``, built once."""
@@ -120,7 +109,7 @@ class Planner:
         except ToolphysError as exc:
             return self._strategy(tool, names, grasp_roll, goal_mode, goal, f"invalid: {exc}", None, None, {})
         names = (vkc.affordance.name, vkc.functional.name)
-        payload, fvals, box = vkc.payload_values(), functional_values(vkc), vkc.box_values(self.tool_box(tool, vkc.functional))
+        payload, fvals, box = vkc.payload_values(), functional_values(vkc), vkc.box_values()
         ik = self.ik.solve(fvals, box, goal, n_seeds=self.ik_seeds, seed=seed)
         if not ik.success and (goal_mode == "two_step" or ik.message.startswith("unreachable")):
             return self._strategy(tool, names, grasp_roll, goal_mode, goal, ik.message, None, vkc, {})

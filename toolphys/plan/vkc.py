@@ -86,11 +86,11 @@ class VKC:
         I = R @ np.asarray(self.tool.inertia, float) @ R.T
         return np.array([self.tool.mass, *com, I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[0, 2], I[1, 2]])
 
-    def box_values(self, corners: np.ndarray | None = None) -> np.ndarray:
+    def box_values(self) -> np.ndarray:
         """The (24,) corners of the tool's box aligned with the functional part, in the joint frame
         (m), corner by corner (`toolphys.plan.tool_box`): the points the planner keeps above the
-        table. ``corners``: the (8, 3) box in the tool frame when already computed."""
-        corners = tool_box_corners(self.tool, self.functional) if corners is None else np.asarray(corners, float)
+        table (about 0.1 ms for a shipped tool's mesh)."""
+        corners = tool_box_corners(self.tool, self.functional)
         return (corners @ self.joint_T_tool[:3, :3].T + self.joint_T_tool[:3, 3]).ravel()
 
 
