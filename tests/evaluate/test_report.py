@@ -65,10 +65,11 @@ def _results(rng):
 NUMBER = re.compile(r"(?<![\w.])-?\d+(?:\.\d+)?(?:e[+-]?\d+)?")
 
 
-def _allowed(results, duration, size) -> set[str]:
-    """Every number the report may print: the results' cells and counts, the run's sizes and
-    duration, the paper's figures, and the section numbers and names in the headings."""
-    allowed = set()
+def _allowed(results, duration, size, timings) -> set[str]:
+    """Every number the report may print: the results' cells and counts, the run's sizes,
+    duration and timings, the paper's figures, and the section numbers and names in the headings."""
+    total = sum(timings.values())
+    allowed = {n for v in [*timings.values(), total, total / 3600] for n in NUMBER.findall(_cell(v))}
     for value in results.values():
         for frame in (v for v in vars(value).values() if isinstance(v, pl.DataFrame)):
             for row in frame.iter_rows():
@@ -96,17 +97,32 @@ def test_report_renders_every_section_and_only_numbers_from_the_run(tmp_path):
     results = _results(rng)
     size = ExperimentSize.quick()
     duration = float(rng.uniform(100, 900))
+    timings = {key: float(rng.uniform(10, 5000)) for key, _ in SECTIONS}
     figures = {key: tmp_path / f"{key}.png" for key, _ in SECTIONS}
-    text = render_report(results, figures=figures, duration=duration, size=size)
+    text = render_report(results, figures=figures, duration=duration, timings=timings, size=size)
     for key, heading in SECTIONS:
         assert f"## {heading}" in text
         assert f"![{key}]({key}.png)" in text
     assert text.count("Paper:") == 5
     assert "Not run" not in text
-    stray = sorted(set(NUMBER.findall(text)) - _allowed(results, duration, size))
+    stray = sorted(set(NUMBER.findall(text)) - _allowed(results, duration, size, timings))
     assert not stray, f"numbers in the report that no result holds: {stray}"
     assert "SimulationError: step 12" in text  # the failed trial is listed with its error
     assert "1 failed" in text
+
+
+def test_a_resumed_run_reports_each_experiments_time_over_all_its_invocations(tmp_path):
+    from toolphys.evaluate.experiments.reproduce import record_timing, stored_timings
+
+    assert stored_timings(tmp_path) == {}
+    record_timing(tmp_path, "human_strategies", 40.0, accumulate=False)
+    record_timing(tmp_path, "success_rates", 1000.0, accumulate=True)
+    record_timing(tmp_path, "human_strategies", 37.5, accumulate=False)  # recomputed: replaces
+    timings = record_timing(tmp_path, "success_rates", 250.25, accumulate=True)  # resumed: adds
+    assert timings == stored_timings(tmp_path) == {"human_strategies": 37.5, "success_rates": 1250.25}
+    text = render_report({}, duration=12.0, timings=timings)
+    assert "Run time of this invocation: 12 s" in text
+    assert "1. 37.5 s; 5. 1250 s; total 1288 s (0.3577 h)" in text
 
 
 def test_numbers_follow_the_results():

@@ -113,15 +113,28 @@ _RENDER = {"human_strategies": _human, "mimic_vs_best": _mimic, "unconventional_
            "carrot_cutting": _carrot, "success_rates": _success}
 
 
+def _timings(timings: dict) -> str:
+    """One line: the wall time of each experiment over every invocation of the run, and their sum."""
+    numbers = {key: heading.split(".", 1)[0] for key, heading in SECTIONS}
+    total = sum(float(v) for v in timings.values())
+    parts = "; ".join(f"{numbers.get(k, k)}. {_cell(float(v))} s" for k, v in timings.items())
+    return (f"Wall time per experiment, summed over every invocation of this run: {parts}; "
+            f"total {_cell(total)} s ({_cell(total / 3600.0)} h).")
+
+
 def render_report(results: dict, *, figures: dict | None = None, duration: float | None = None,
-                  size=None, notes: dict | None = None, title: str = "toolphys reproduction report") -> str:
+                  timings: dict | None = None, size=None, notes: dict | None = None,
+                  title: str = "toolphys reproduction report") -> str:
     """The report's markdown.
 
     Parameters
     ----------
     results : ``{section key: result}`` for the keys of `SECTIONS` (a missing key renders as
         "not run").  figures : ``{section key: PNG path}`` (linked by file name, so the report
-        sits beside them).  duration : the run's wall time (s).  size : the `ExperimentSize`.
+        sits beside them).  duration : this invocation's wall time (s).
+    timings : ``{section key: s}`` each experiment took to compute, summed over the invocations
+        of a resumed run (`toolphys.evaluate.experiments.reproduce.record_timing`).
+    size : the `ExperimentSize`.
     notes : ``{section key: text}`` (e.g. why a section did not run, which goal was used).
     """
     from toolphys.evaluate.experiments.success_rates import PAPER
@@ -129,7 +142,9 @@ def render_report(results: dict, *, figures: dict | None = None, duration: float
     figures, notes = figures or {}, notes or {}
     lines = [f"# {title}", ""]
     if duration is not None:
-        lines.append(f"Run time: {_cell(duration)} s ({_cell(duration / 60.0)} min).")
+        lines.append(f"Run time of this invocation: {_cell(duration)} s ({_cell(duration / 60.0)} min).")
+    if timings:
+        lines.append(_timings(timings))
     if size is not None:
         lines.append("Sizes: " + ", ".join(f"{k} = {v}" for k, v in size.to_dict().items()) + ".")
     lines.append("")

@@ -5,6 +5,12 @@ cached as ``out/<experiment>.pkl`` (strategies without their pinocchio models) a
 of recomputed when the same folder is run again with the same sizes; Table I's trials are
 resumable one by one (its batch folder ``out/success_rates/``). The searches of the hammer are
 shared: Fig. 6a's best strategy is Fig. 7's hammer entry and Table I's in-OCP strategy.
+
+A full run takes hours and may be resumed several times, so ``out/timings.json`` keeps the wall
+time (s) each experiment took to compute: set when an experiment is computed, added to across
+invocations for Table I (whose trials resume one by one; an interrupted invocation adds its time
+too, unless it is killed outright). The report shows them and their sum,
+the run's duration over all its invocations.
 """
 
 from __future__ import annotations
@@ -18,22 +24,25 @@ from pathlib import Path
 from toolphys.errors import ConfigError
 from toolphys.evaluate.experiments.settings import ExperimentSize
 
-__all__ = ["Reproduction", "reproduce", "EXPERIMENTS"]
+__all__ = ["Reproduction", "reproduce", "record_timing", "stored_timings", "EXPERIMENTS"]
 
 EXPERIMENTS = ("human_strategies", "mimic_vs_best", "unconventional_tools", "carrot_cutting", "success_rates")
 _SIZE_FILE = "size.json"
+_TIMINGS_FILE = "timings.json"
 
 
 @dataclass
 class Reproduction:
     """``results`` and ``figures`` by experiment, the ``report`` path, wall ``duration`` (s) of
-    this run and ``resumed`` (experiments loaded from an earlier run)."""
+    this invocation, ``resumed`` (experiments loaded from an earlier run) and ``timings``
+    (``{experiment: s}`` spent computing each, over every invocation; `record_timing`)."""
 
     results: dict
     figures: dict
     report: Path
     duration: float
     resumed: tuple
+    timings: dict
 
 
 def _strip(result):
@@ -46,6 +55,22 @@ def _strip(result):
     for s in strategies:
         s.vkc = None
     return result
+
+
+def stored_timings(out) -> dict:
+    """``{experiment: s}`` from ``out/timings.json`` (empty when none was recorded)."""
+    path = Path(out) / _TIMINGS_FILE
+    return json.loads(path.read_text()) if path.is_file() else {}
+
+
+def record_timing(out, key: str, seconds: float, *, accumulate: bool) -> dict:
+    """Store the wall time ``seconds`` an experiment ``key`` took in ``out/timings.json``, added to
+    the stored value when ``accumulate`` (an experiment resumed across invocations), replacing it
+    otherwise; return every stored timing ``{experiment: s}``."""
+    timings = stored_timings(out)
+    timings[key] = float(seconds) + (float(timings.get(key, 0.0)) if accumulate else 0.0)
+    (Path(out) / _TIMINGS_FILE).write_text(json.dumps(timings, indent=2))
+    return timings
 
 
 def _check_size(out: Path, size: ExperimentSize) -> None:
@@ -108,13 +133,21 @@ def reproduce(out, size: ExperimentSize | None = None, *, executor: str = "local
                 resumed.append(key)
                 log(f"[{i}/5] {key}: loaded from {cache}")
             else:
-                results[key] = run(key)
+                resumable = key == "success_rates"
+                try:
+                    results[key] = run(key)
+                finally:
+                    if resumable or key in results:
+                        elapsed = time.perf_counter() - t
+                        record_timing(out, key, elapsed, accumulate=resumable)
                 cache.write_bytes(pickle.dumps(_strip(results[key])))
-                log(f"[{i}/5] {key}: done in {time.perf_counter() - t:.1f} s")
+                log(f"[{i}/5] {key}: done in {elapsed:.1f} s")
             figures[key] = draw[key](results[key], out / f"{key}.png")
     duration = time.perf_counter() - start
-    report = write_report(out, results, figures=figures, duration=duration, size=size,
+    timings = stored_timings(out)
+    report = write_report(out, results, figures=figures, duration=duration, timings=timings, size=size,
                           notes={"success_rates": "Table I's trials resume one by one from "
                                                   f"{out / 'success_rates' / 'trials'}."})
-    return Reproduction(results=results, figures=figures, report=report, duration=duration, resumed=tuple(resumed))
+    return Reproduction(results=results, figures=figures, report=report, duration=duration, resumed=tuple(resumed),
+                        timings=timings)
 

@@ -47,5 +47,9 @@ def run(args) -> int:
               + (f", {row['failed']} failed" if row["failed"] else ""))
     resumed = f" ({len(result.resumed)} experiments resumed)" if result.resumed else ""
     print(f"reproduction finished in {result.duration:.1f} s ({result.duration / 60:.1f} min){resumed}")
+    if result.timings:
+        total = sum(result.timings.values())
+        print(f"the experiments took {total:.1f} s ({total / 3600:.2f} h) over every invocation into {out} "
+              "(timings.json)")
     print(f"wrote {result.report} and figures {', '.join(p.name for p in result.figures.values())} in {out}")
     return 0
