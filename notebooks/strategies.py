@@ -21,6 +21,7 @@ def _():
         strike_goal,
         trajectory_figure,
     )
+    from toolphys.plan.search import strategy_combinations
     from toolphys.record.strategy_view import link_hulls, scene_figure
 
     RUNS = Path("runs")
@@ -40,6 +41,7 @@ def _():
         mo,
         scene_figure,
         search,
+        strategy_combinations,
         strike_goal,
         trajectory_figure,
     )
@@ -98,10 +100,11 @@ def _(GoalSpec, goal_choice, load_robot, load_tool, mo, robot_choice, speed, str
 
 
 @app.cell
-def _(affordances, functionals, goal, goal_mode, knots, math, mo, robot, rolls, run, search, tool):
+def _(affordances, functionals, goal, goal_mode, knots, math, mo, robot, rolls, run, search, strategy_combinations,
+      tool):
     mo.stop(not run.value, mo.callout(mo.md("Press **Run the search** to plan every combination."), kind="info"))
     roll_values = tuple(2 * math.pi * k / rolls.value for k in range(rolls.value))
-    total = sum(1 for a in affordances.value for f in functionals.value if a != f) * len(roll_values)
+    total = len(strategy_combinations(tool, affordances=affordances.value, functionals=functionals.value, rolls=roll_values))
     with mo.status.progress_bar(total=max(total, 1), title=f"{robot.name} + {tool.name}", subtitle="solving strategies") as bar:
         done = [0]
 

@@ -8,7 +8,10 @@ import scipy.sparse as sp
 import trimesh
 
 from toolphys.assets.tool_parts import (
+    BACK_SUFFIX,
+    back_side,
     compute_parts,
+    is_band,
     load_parts,
     part_at_point,
     part_frame,
@@ -137,3 +140,42 @@ def test_bad_arguments_are_refused(t_shape):
     tiny = trimesh.creation.box()
     with pytest.raises(AssetError, match="12 faces"):
         segment_faces(tiny, 8)
+
+
+def test_the_hammers_handle_segments_are_bands_and_its_faces_are_not():
+    from toolphys.assets import load_tool
+
+    hammer = load_tool("hammer")
+    bands = {p.name for p in hammer.parts if is_band(hammer.mesh, p)}
+    assert {"p0", "p2", "p3", "p4"} <= bands  # the four handle segments
+    assert not bands & {"p1", "p6", "p7"}  # the butt, the face, the head's top: one side each
+
+
+def test_a_bands_back_side_is_across_the_handle_facing_the_other_way():
+    from toolphys.assets import load_tool
+
+    hammer = load_tool("hammer")
+    mesh = hammer.mesh
+    for name in ("p0", "p2", "p3", "p4"):
+        front = hammer.part(name)
+        back = back_side(mesh, front)
+        assert back.name == name + BACK_SUFFIX and back.index == front.index
+        assert back.normal @ front.normal < -0.95
+        # across the handle (12-14 mm thick), within one mesh face of the mirror point along it
+        gap = (front.center - back.center) @ front.normal
+        assert 0.010 < gap < 0.016, (name, gap)
+        assert abs((front.center - back.center)[0]) < 0.01
+        _, distance, face = trimesh.proximity.closest_point(mesh, back.center[None])
+        assert distance[0] < 1e-9 and face[0] in front.faces
+        np.testing.assert_allclose(back.frame[:3, 2], back.normal, atol=1e-12)
+        np.testing.assert_allclose(back.frame[:3, 3], back.center, atol=1e-12)
+
+
+def test_no_back_side_where_the_hand_has_no_room_or_there_is_one_side():
+    from toolphys.assets import load_tool
+
+    hammer = load_tool("hammer")
+    assert back_side(hammer.mesh, hammer.part("p6")) is None  # the flat face is not a band
+    # the head's sides wrap around it, but their other side is the head's back beside the handle
+    assert is_band(hammer.mesh, hammer.part("p5")) and back_side(hammer.mesh, hammer.part("p5")) is None
+    assert back_side(hammer.mesh, hammer.part("p5"), hand_radius=0.001) is not None

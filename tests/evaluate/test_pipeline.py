@@ -37,7 +37,8 @@ def test_every_output_exists_and_loads(run):
     summary = json.loads((out / "run" / "summary.json").read_text())
     assert summary["trials"] == {"simulated": 2, "failed": 0, "total": 2, "skipped": 0}
     assert summary["goal_source"] == "learned" or summary["goal_source"].startswith("default strike goal")
-    assert summary["plans"]["searched"] == result.plans.height == 2  # 2 parts, one roll: two ordered pairs
+    # 2 parts (the handle band p3 and the face p6), one roll: p3 → p6 from both sides of the handle, p6 → p3
+    assert summary["plans"]["searched"] == result.plans.height == 3
     best = result.plans.row(0, named=True)
     if best["status"] == "ok":
         strategy = Strategy.load(files["best"])

@@ -9,13 +9,14 @@ def test_plan_job_writes_table_best_and_recording(tmp_path, capsys):
     goal.write_text(json.dumps({"contact_point": [0.45, 0.15, 0.78], "v_tool": [0.0, 0.0, -1.5], "d_tool": 0.0}))
     out = tmp_path / "run"
     code = main(["plan", "--robot", "ur5", "--tool", "hammer", "--goal", str(goal), "--out", str(out),
-                 "--knots", "8", "--rolls", "2", "--affordances", "p2", "--functionals", "p6", "p1",
+                 "--knots", "8", "--rolls", "1", "--affordances", "p2", "--functionals", "p6", "p1",
                  "--executor", "serial", "--no-compile"])
     assert code == 0
     import polars as pl
 
     table = pl.read_parquet(out / "strategies.parquet")
     assert table.height == 4 and table["rank"].to_list() == [0, 1, 2, 3]
+    assert set(table["affordance"]) == {"p2", "p2_back"}  # the handle band, held from both sides
     assert (out / "plan.rrd").is_file()
     best = Strategy.load(out / "best.json")
     assert best.ok and best.cost["total"] == table["total"][0]
@@ -24,7 +25,7 @@ def test_plan_job_writes_table_best_and_recording(tmp_path, capsys):
     # a re-run resumes: nothing is solved again, the table is the same
     (out / "strategies.parquet").unlink()
     assert main(["plan", "--robot", "ur5", "--tool", "hammer", "--goal", str(goal), "--out", str(out),
-                 "--knots", "8", "--rolls", "2", "--affordances", "p2", "--functionals", "p6", "p1",
+                 "--knots", "8", "--rolls", "1", "--affordances", "p2", "--functionals", "p6", "p1",
                  "--executor", "serial", "--no-compile"]) == 0
     assert "resuming: 4 strategies" in capsys.readouterr().out
     assert pl.read_parquet(out / "strategies.parquet").select("affordance", "functional", "total").equals(
@@ -33,6 +34,17 @@ def test_plan_job_writes_table_best_and_recording(tmp_path, capsys):
     assert main(["plan", "--robot", "ur5", "--tool", "hammer", "--goal", str(goal), "--out", str(out),
                  "--knots", "9", "--executor", "serial", "--no-compile"]) == 1
     assert "knots" in capsys.readouterr().err
+
+
+def test_plan_job_holds_bands_from_one_side_on_request(tmp_path):
+    import polars as pl
+
+    goal = tmp_path / "goal.json"
+    goal.write_text(json.dumps({"contact_point": [0.45, 0.15, 0.78], "v_tool": [0.0, 0.0, -1.5], "d_tool": 0.0}))
+    assert main(["plan", "--robot", "ur5", "--tool", "hammer", "--goal", str(goal), "--out", str(tmp_path / "run"),
+                 "--knots", "8", "--rolls", "1", "--affordances", "p2", "--functionals", "p6", "--one-side",
+                 "--executor", "serial", "--no-compile"]) == 0
+    assert pl.read_parquet(tmp_path / "run" / "strategies.parquet")["affordance"].to_list() == ["p2"]
 
 
 def test_malformed_goal_file_is_a_planning_error(tmp_path, capsys):

@@ -63,3 +63,12 @@ def test_the_plus_y_handle_side_is_not_a_right_hand_power_grip(arm, shipped_hamm
 def test_the_shipped_hammer_is_held_in_a_right_hand_power_grip(arm, shipped_hammer):
     grips = [_grip(arm, shipped_hammer, shipped_hammer.human_grasp, roll)[:2] for roll in DEFAULT_ROLLS]
     assert any(handle @ THUMB > 0.9 and face @ FINGERS > 0.9 for handle, face in grips)
+
+
+@pytest.mark.parametrize("band", ["p0", "p2", "p4"])
+def test_the_other_side_of_a_plus_y_handle_band_is_the_right_hand_power_grip(arm, shipped_hammer, band):
+    """Held from their other side (``_back``, `toolphys.assets.tool_parts.back_side`) the +y
+    handle bands take the person's grip: the head beyond the thumb, the face along the fingers."""
+    handle, face, _ = _grip(arm, shipped_hammer, band + "_back", 1.5 * np.pi)
+    np.testing.assert_allclose(handle, THUMB, atol=0.02)
+    np.testing.assert_allclose(face, FINGERS, atol=0.02)

@@ -118,3 +118,17 @@ def test_mimic_tracks_a_demonstration_within_limits(ur5, hammer, planner, goal):
     tr = s.trajectory
     assert not limit_violations(ur5, tr["q"], tr["qdot"], tr["u"])
     assert s.cost["T"] >= 0.5 - 1e-9
+
+
+def test_the_search_grasps_every_handle_band_from_both_sides():
+    from toolphys.assets import load_tool
+    from toolphys.plan.search import grasp_candidates, strategy_combinations
+
+    hammer = load_tool("hammer")
+    assert grasp_candidates(hammer, ["p0", "p6", "p3"]) == ["p0", "p0_back", "p6", "p3", "p3_back"]
+    assert grasp_candidates(hammer, ["p0", "p0_back"]) == ["p0", "p0_back"]
+    combos = strategy_combinations(hammer)
+    # 8 parts and 4 handle bands' other sides to hold, 7 other parts to strike with, 4 rolls
+    assert len(combos) == (8 + 4) * 7 * 4 and len(set(combos)) == len(combos)
+    assert not [c for c in combos if c[0].removesuffix("_back") == c[1]]
+    assert len(strategy_combinations(hammer, band_backs=False)) == 8 * 7 * 4

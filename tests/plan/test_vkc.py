@@ -69,3 +69,32 @@ def test_unknown_or_repeated_part_is_a_planning_error(ur5, hammer):
         build_vkc(ur5, hammer, "blade", "face", 0.0)
     with pytest.raises(PlanningError, match="must differ"):
         build_vkc(ur5, hammer, "face", "face", 0.0)
+
+
+def test_a_handle_band_is_held_from_its_other_side_by_name(ur5):
+    from toolphys.assets import load_tool
+    from toolphys.assets.tool_parts import back_side
+
+    hammer = load_tool("hammer")
+    vkc = build_vkc(ur5, hammer, "p0_back", "p6", 0.0)
+    assert vkc.affordance.name == "p0_back"
+    back = back_side(hammer.mesh, hammer.part("p0"))
+    q = np.array([0.3, -1.2, 1.4, -0.5, 0.7, 0.2])
+    ee, tool = _world(vkc.model, q, ur5.ee_frame), _world(vkc.model, q, vkc.tool_frame)
+    np.testing.assert_allclose(tool.rotation @ back.center + tool.translation, ee.translation, atol=1e-12)
+    np.testing.assert_allclose(tool.rotation @ back.normal, -ee.rotation[:, 2], atol=1e-12)
+    # the hand is on the other side of the handle from the band's own grasp
+    front = build_vkc(ur5, hammer, "p0", "p6", 0.0)
+    ee_front = _world(front.model, q, ur5.ee_frame)
+    tool_front = _world(front.model, q, front.tool_frame)
+    assert (tool.rotation.T @ ee.rotation[:, 2]) @ (tool_front.rotation.T @ ee_front.rotation[:, 2]) < -0.95
+
+
+def test_a_bands_back_is_the_same_part_and_sideless_parts_have_none(ur5):
+    from toolphys.assets import load_tool
+
+    hammer = load_tool("hammer")
+    with pytest.raises(PlanningError, match="must differ, both are 'p0'"):
+        build_vkc(ur5, hammer, "p0_back", "p0", 0.0)
+    with pytest.raises(PlanningError, match=r"no part 'p6_back'.*other sides \['p0_back', 'p2_back'"):
+        build_vkc(ur5, hammer, "p6_back", "p0", 0.0)

@@ -25,6 +25,14 @@ closest to the patch's area-weighted centroid; its normal is that face's outward
 normal; the part frame has z = normal and x = the tool's x axis projected onto the tangent plane
 (the tool's y axis when the normal is within 25° of x).
 
+A band has no side of its own: its centre lies on whichever side of the handle the mesh puts
+nearest the centroid, so a hand approaching along its normal comes from an arbitrary side, and a
+right hand holding the hammer's handle near its end cannot have the face ahead of its thumb.
+:func:`back_side` gives the band's other side as a part of its own (named ``<band>_back``):
+centre on the face that looks opposite the band's normal (within 30°) nearest the band's
+centre mirrored through its centroid, ``2 x̄ − c``, on the band's axis, when a hand has room
+there.
+
 Parts are cached in ``parts.json`` beside a shipped mesh together with a SHA-256 of the mesh
 arrays, so a stale cache is detected.
 """
@@ -53,6 +61,10 @@ __all__ = [
     "parts_from_labels",
     "part_frame",
     "part_at_point",
+    "BAND_RESULTANT",
+    "BACK_SUFFIX",
+    "is_band",
+    "back_side",
     "mesh_digest",
     "save_parts",
     "load_parts",
@@ -198,6 +210,62 @@ def part_frame(center: np.ndarray, normal: np.ndarray) -> np.ndarray:
     return T
 
 
+#: a part whose area-weighted normal resultant is below this fraction of its area is a band
+BAND_RESULTANT = 0.3
+
+#: a band's normals lie across its axis: least eigenvalue of their second moment below this
+BAND_SPREAD = 0.1
+
+#: suffix of the name of a band's other side (`back_side`)
+BACK_SUFFIX = "_back"
+
+#: m: radius and depth of the space a hand needs beside a grasp (`back_side`)
+HAND_RADIUS = 0.02
+HAND_DEPTH = 0.08
+
+
+def is_band(mesh: trimesh.Trimesh, part: Part) -> bool:
+    """Whether ``part`` wraps around an axis of the tool (a handle segment): its normals cancel,
+    ``|Σ aₖnₖ| < 0.3 Σ aₖ``, and all lie nearly across one axis ``a``, the least eigenvalue of
+    ``Σ aₖ nₖnₖᵀ / Σ aₖ`` being below ``0.1`` (``|nₖ·a|`` about 0.3 or less on average)."""
+    a = np.asarray(mesh.area_faces)[part.faces]
+    n = np.asarray(mesh.face_normals)[part.faces]
+    if np.linalg.norm((n * a[:, None]).sum(axis=0)) >= BAND_RESULTANT * a.sum():
+        return False
+    second_moment = np.einsum("k,ki,kj->ij", a, n, n) / a.sum()
+    return bool(np.linalg.eigvalsh(second_moment)[0] < BAND_SPREAD)
+
+
+def back_side(mesh: trimesh.Trimesh, part: Part, *, hand_radius: float = HAND_RADIUS,
+              hand_depth: float = HAND_DEPTH) -> Part | None:
+    """The other side of the band ``part`` as a `Part` named ``<name>_back`` (module docstring):
+    same faces, area and index, centre and normal on the side opposite ``part.normal``.
+
+    None when ``part`` is not a band (`is_band`), when none of its faces looks the other way, or
+    when the hand has no room there: a tool vertex lies within ``hand_radius`` (m) of the
+    approach line, between 5 mm and ``hand_depth`` (m) out from the centre along the normal
+    (the head of a hammer beside its handle's neck)."""
+    if not is_band(mesh, part):
+        return None
+    faces = np.asarray(part.faces)
+    area = np.asarray(mesh.area_faces)[faces]
+    centroids = np.asarray(mesh.triangles_center)[faces]
+    normals = np.asarray(mesh.face_normals)[faces]
+    mirrored = 2.0 * (centroids * area[:, None]).sum(axis=0) / area.sum() - np.asarray(part.center, float)
+    opposite = np.flatnonzero(normals @ np.asarray(part.normal, float) < -np.cos(np.radians(30.0)))
+    if not len(opposite):
+        return None
+    best = opposite[np.argmin(np.linalg.norm(centroids[opposite] - mirrored, axis=1))]
+    center, normal = centroids[best].copy(), normals[best] / np.linalg.norm(normals[best])
+    offset = np.asarray(mesh.vertices, float) - center
+    along = offset @ normal
+    across = np.linalg.norm(offset - along[:, None] * normal, axis=1)
+    if np.any((along > 0.005) & (along < hand_depth) & (across < hand_radius)):
+        return None
+    return Part(index=part.index, name=part.name + BACK_SUFFIX, faces=faces, center=center, normal=normal,
+                area=part.area, frame=part_frame(center, normal))
+
+
 def parts_from_labels(mesh: trimesh.Trimesh, labels: np.ndarray,
                       names: list[str] | None = None) -> tuple[Part, ...]:
     """One `Part` per label: faces, centre on the surface, outward normal there, area, frame."""
@@ -212,7 +280,7 @@ def parts_from_labels(mesh: trimesh.Trimesh, labels: np.ndarray,
         mean_n = (normals[faces] * a[:, None]).sum(axis=0)
         norm = np.linalg.norm(mean_n)
         candidates = faces
-        if norm > 0.3 * a.sum():
+        if norm > BAND_RESULTANT * a.sum():
             agree = faces[normals[faces] @ (mean_n / norm) > np.cos(np.radians(30.0))]
             if len(agree):
                 candidates = agree

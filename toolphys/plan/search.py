@@ -1,5 +1,10 @@
 """Strategy search: every (affordance part, functional part, grasp roll) of a tool, ranked.
 
+The grasps are every part, and every band around the tool (a handle segment) also from its other
+side, ``"<band>_back"`` (`grasp_candidates`): a band's own centre is on whichever side of the handle
+the mesh gives, so without its back a right hand could not hold a hammer's handle near its end in a
+power grip with the face ahead (`toolphys.assets.tool_parts.back_side`).
+
 The combinations are split into batches, one per worker, and each batch is solved by a job that
 builds one `Planner` (the NLP is built once per batch and reused for all its strategies). Batches
 run through `toolphys.parallel.make_executor` (serial by default). A combination that fails — a
@@ -14,8 +19,9 @@ import math
 from dataclasses import dataclass
 
 from toolphys.errors import PlanningError
+from toolphys.plan.vkc import same_part
 
-__all__ = ["search", "SearchResult", "strategy_combinations", "DEFAULT_ROLLS"]
+__all__ = ["search", "SearchResult", "strategy_combinations", "grasp_candidates", "DEFAULT_ROLLS"]
 
 #: grasp rolls tried by default (rad): a quarter turn apart
 DEFAULT_ROLLS = (0.0, 0.5 * math.pi, math.pi, 1.5 * math.pi)
@@ -38,11 +44,26 @@ class SearchResult:
         return self.strategies[0]
 
 
-def strategy_combinations(tool, *, affordances=None, functionals=None, rolls=DEFAULT_ROLLS) -> list[tuple]:
-    """Every ``(affordance, functional, roll)`` with distinct parts, in a fixed order."""
-    aff = [p.name for p in tool.parts] if affordances is None else [getattr(a, "name", a) for a in affordances]
+def grasp_candidates(tool, parts=None, *, band_backs: bool = True) -> list[str]:
+    """Names of the parts to grasp: ``parts`` (default all), each band among them followed by its
+    other side ``"<band>_back"`` when ``band_backs`` and a hand has room there
+    (`toolphys.assets.tool_parts.back_side`)."""
+    from toolphys.assets.tool_parts import BACK_SUFFIX, back_side
+
+    names = [p.name for p in tool.parts] if parts is None else [getattr(p, "name", p) for p in parts]
+    if not band_backs:
+        return names
+    bands = {p.name for p in tool.parts if back_side(tool.mesh, p) is not None}
+    return list(dict.fromkeys(n for name in names for n in ([name, name + BACK_SUFFIX] if name in bands else [name])))
+
+
+def strategy_combinations(tool, *, affordances=None, functionals=None, rolls=DEFAULT_ROLLS,
+                          band_backs: bool = True) -> list[tuple]:
+    """Every ``(affordance, functional, roll)`` with distinct parts, in a fixed order; the grasps
+    are `grasp_candidates` of ``affordances`` (default all parts, bands from both sides)."""
+    aff = grasp_candidates(tool, affordances, band_backs=band_backs)
     fun = [p.name for p in tool.parts] if functionals is None else [getattr(f, "name", f) for f in functionals]
-    return [(a, f, float(r)) for a in aff for f in fun if a != f for r in rolls]
+    return [(a, f, float(r)) for a in aff for f in fun if not same_part(a, f) for r in rolls]
 
 
 def _solve_batch(robot, tool, goal, combos, goal_mode, knots, transcription, seed, ocp_options, finished=None):
@@ -67,7 +88,7 @@ def _solve_batch(robot, tool, goal, combos, goal_mode, knots, transcription, see
 def search(robot, tool, goal, *, executor=None, affordances=None, functionals=None, rolls=DEFAULT_ROLLS,
            goal_mode: str = "in_ocp", knots: int = 40, transcription: str = "inverse", seed: int = 0,
            batches: int | None = None, progress=None, known: dict | None = None, on_result=None,
-           **ocp_options) -> SearchResult:
+           band_backs: bool = True, **ocp_options) -> SearchResult:
     """Solve every combination and rank them.
 
     Parameters
@@ -76,6 +97,8 @@ def search(robot, tool, goal, *, executor=None, affordances=None, functionals=No
     executor : a concurrent.futures-style executor (`toolphys.parallel.make_executor`); None runs
         serially in this process.
     affordances, functionals : parts to try (default: all); rolls : grasp rolls (rad).
+    band_backs : also grasp every band among ``affordances`` from its other side
+        (`grasp_candidates`; a handle held from either side).
     goal_mode, knots, transcription, seed : as for `toolphys.plan.solve`.
     batches : number of jobs (default: one per worker of the executor, 1 when serial).
     progress : optional callable ``progress(n_done, n_total)``.
@@ -94,7 +117,8 @@ def search(robot, tool, goal, *, executor=None, affordances=None, functionals=No
 
     from toolphys.parallel import as_completed
 
-    combos = list(enumerate(strategy_combinations(tool, affordances=affordances, functionals=functionals, rolls=rolls)))
+    combos = list(enumerate(strategy_combinations(tool, affordances=affordances, functionals=functionals, rolls=rolls,
+                                                         band_backs=band_backs)))
     if not combos:
         raise PlanningError(f"tool '{tool.name}': no (affordance, functional) pair of distinct parts to search")
     args = (goal_mode, knots, transcription, seed, ocp_options)

@@ -8,6 +8,10 @@ and the grasp is rolled about that axis by ``grasp_roll`` (rad). The virtual gra
 ``B_f`` becomes the new end effector: the frame ``functional`` with origin at the part's centre
 and z along its outward normal ``n_f``.
 
+A band around the tool (a handle segment, `toolphys.assets.tool_parts.is_band`) can be held from
+either side: ``"<band>_back"`` names its other side (`toolphys.assets.tool_parts.back_side`),
+which `resolve_part` accepts like any part.
+
 Grasp transform (4×4, end effector ← tool)::
 
     ee_T_part = Rot_z(grasp_roll) · Rot_x(π)        (part z = −ee z, origins coincide)
@@ -23,7 +27,7 @@ import numpy as np
 from toolphys.errors import PlanningError
 from toolphys.plan.tool_box import tool_box_corners
 
-__all__ = ["VKC", "build_vkc", "grasp_transform", "resolve_part"]
+__all__ = ["VKC", "build_vkc", "grasp_transform", "resolve_part", "same_part"]
 
 
 def _rot_x(a: float) -> np.ndarray:
@@ -37,13 +41,27 @@ def _rot_z(a: float) -> np.ndarray:
 
 
 def resolve_part(tool, part):
-    """A `Part` of ``tool`` from a Part, a name or an index; `PlanningError` listing valid names."""
+    """A `Part` of ``tool`` from a Part, a name, an index or ``"<band>_back"`` (the other side of
+    a band); `PlanningError` listing the valid names otherwise."""
+    from toolphys.assets.tool_parts import BACK_SUFFIX, back_side
+
     if hasattr(part, "frame") and hasattr(part, "normal"):
         return part
     for p in tool.parts:
         if p.name == part or (isinstance(part, int | np.integer) and p.index == int(part)):
             return p
-    raise PlanningError(f"tool '{tool.name}' has no part {part!r}; valid parts: {[p.name for p in tool.parts]}")
+        if isinstance(part, str) and part == p.name + BACK_SUFFIX and (back := back_side(tool.mesh, p)) is not None:
+            return back
+    backs = [p.name + BACK_SUFFIX for p in tool.parts if back_side(tool.mesh, p) is not None]
+    raise PlanningError(f"tool '{tool.name}' has no part {part!r}; valid parts: {[p.name for p in tool.parts]}"
+                        + (f" and the bands' other sides {backs}" if backs else ""))
+
+
+def same_part(a: str, b: str) -> bool:
+    """Whether the part names ``a`` and ``b`` are the same surface (a band and its ``_back``)."""
+    from toolphys.assets.tool_parts import BACK_SUFFIX
+
+    return a.removesuffix(BACK_SUFFIX) == b.removesuffix(BACK_SUFFIX)
 
 
 def grasp_transform(affordance, grasp_roll: float) -> np.ndarray:
@@ -112,8 +130,9 @@ def build_vkc(robot, tool, affordance_part, functional_part, grasp_roll: float =
 
     aff = resolve_part(tool, affordance_part)
     fun = resolve_part(tool, functional_part)
-    if aff.name == fun.name:
-        raise PlanningError(f"tool '{tool.name}': the affordance and functional parts must differ, both are {aff.name!r}")
+    if same_part(aff.name, fun.name):
+        raise PlanningError(f"tool '{tool.name}': the affordance and functional parts must differ, both are "
+                            f"{aff.name.removesuffix('_back')!r}")
     model = robot.model.copy()
     ee = model.frames[model.getFrameId(robot.ee_frame)]
     joint = int(ee.parentJoint)

@@ -34,7 +34,11 @@ def configure(parser):
                              "cached in ~/.cache/toolphys or $TOOLPHYS_CACHE) or interpreted CasADi (--no-compile)")
     parser.add_argument("--goal-mode", choices=("in_ocp", "two_step"), default="in_ocp")
     parser.add_argument("--rolls", type=int, default=4, help="grasp rolls tried, evenly spaced over a turn (default 4)")
-    parser.add_argument("--affordances", nargs="*", default=None, help="grasp parts to try (default: all)")
+    parser.add_argument("--affordances", nargs="*", default=None,
+                        help="grasp parts to try (default: all); a handle band is also held from its other side, "
+                             "named <band>_back")
+    parser.add_argument("--one-side", action="store_true",
+                        help="hold each handle band only from the side its part normal gives (no <band>_back)")
     parser.add_argument("--functionals", nargs="*", default=None, help="striking parts to try (default: all)")
     parser.add_argument("--executor", choices=("local", "dask", "serial"), default="local")
     parser.add_argument("--workers", type=int, default=None, help="worker processes (default: the machine's cores)")
@@ -87,6 +91,7 @@ def run(args) -> int:
     with make_executor(args.executor, workers=args.workers, address=args.address) as executor:
         result = search(robot, tool, goal, executor=executor, affordances=args.affordances,
                         functionals=args.functionals, rolls=rolls, goal_mode=args.goal_mode, knots=args.knots,
+                        band_backs=not args.one_side,
                         transcription=args.transcription, seed=args.seed, progress=progress, known=known,
                         on_result=lambda strategy: _save_atomic(strategy, folder), compile=args.compile)
     bar.close()
