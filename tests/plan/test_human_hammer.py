@@ -6,9 +6,10 @@ grip's roll: the other striking parts and rolls either cannot reach the walnut o
 strategy is then checked independently of the planner with pinocchio.
 
 Over every grasp part the person's strategy is *not* among the cheapest in this model (Fig. 4 at
-full size, 40 knots: 16th of 40 valid strategies, total 0.367 against 0.277 for holding the handle
-under the head, p4, and striking with the butt, p1): strikes along the handle's axis (the butt, the head's end
-p5) cost less, because at the walnut the face strike needs the arm nearly straight (elbow at
+full size, 40 knots, every handle band held from both sides: 25th of 61 valid strategies, total
+0.367 against 0.277 for holding the handle under the head, p4, and striking with the butt, p1; the
+same power grip further down the handle, p2_back → p6, is 11th at 0.330): strikes along the
+handle's axis (the butt, the head's end p5) cost less, because at the walnut the face strike needs the arm nearly straight (elbow at
 30°), where shoulder and elbow barely move the face downwards, so the face's speed comes from the
 wrist at its 12 rad/s limits. The ranking asserted here is therefore the one among the person's
 own grip.
@@ -46,7 +47,8 @@ def goal(arm):
 
 @pytest.fixture(scope="module")
 def persons_grip(arm, hammer, goal):
-    return search(arm, hammer, goal, affordances=[hammer.human_grasp], knots=KNOTS, compile=True)
+    # the person's side of the handle only (its other side, p3_back, is the left hand's power grip)
+    return search(arm, hammer, goal, affordances=[hammer.human_grasp], band_backs=False, knots=KNOTS, compile=True)
 
 
 def test_with_the_persons_grip_the_cheapest_strike_is_the_face_in_the_power_grip(persons_grip, hammer):
