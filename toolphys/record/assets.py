@@ -23,7 +23,7 @@ def record_tool(tool, path) -> Path:
     Entities: ``/tool/parts/<name>`` (Mesh3D), ``/tool/normals`` (Arrows3D, 20 % of the tool's
     largest extent long), ``/tool/com`` (Points3D). Lengths in metres, tool frame.
     """
-    rec = open_recording(path, "toolphys.assets", _blueprint(f"tool {tool.name}"))
+    rec = open_recording(path, "toolphys-assets", _blueprint(f"tool {tool.name}"))
     mesh = tool.mesh
     rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
     colors = part_colors(len(tool.parts))
@@ -57,7 +57,7 @@ def record_tool(tool, path) -> Path:
 
 def record_target(target, path) -> Path:
     """Log a target's boundary surface (``/target/surface``) and its tet vertices (``/target/nodes``)."""
-    rec = open_recording(path, "toolphys.assets", _blueprint(f"target {target.name}"))
+    rec = open_recording(path, "toolphys-assets", _blueprint(f"target {target.name}"))
     rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
     rec.log(
         "/target/surface",
@@ -106,7 +106,7 @@ def robot_link_meshes(robot, q=None):
 def record_robot(robot, path, q=None) -> Path:
     """Log the robot's visual meshes at ``q`` (default: its initial pose) under ``/robot/<link>``,
     its workspace target as a point and the table as a box."""
-    rec = open_recording(path, "toolphys.assets", _blueprint(f"robot {robot.name}"))
+    rec = open_recording(path, "toolphys-assets", _blueprint(f"robot {robot.name}"))
     rec.log("/", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
     for name, vertices, faces in robot_link_meshes(robot, q):
         rec.log(

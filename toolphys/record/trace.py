@@ -76,7 +76,7 @@ def record_trace(trace, path) -> Path:
     """Write the recording of ``trace`` (a `toolphys.sim.Trace`) to ``path`` and return it."""
     meta = trace.meta
     title = f"{meta.get('task', 'trial')} · {meta.get('demo', '')}".strip(" ·")
-    rec = open_recording(path, "toolphys.trial", _blueprint(title))
+    rec = open_recording(path, "toolphys-trial", _blueprint(title))
     rec.log("/scene", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
     rec.log("/scene/table", rr.Boxes3D(centers=[[0, 0, -0.001]], half_sizes=[[0.12, 0.12, 0.001]],
                                         colors=[[150, 130, 110]]), static=True)
