@@ -94,7 +94,7 @@ def test_a_bands_back_is_the_same_part_and_sideless_parts_have_none(ur5):
     from toolphys.assets import load_tool
 
     hammer = load_tool("hammer")
-    with pytest.raises(PlanningError, match="must differ, both are 'p0'"):
+    with pytest.raises(PlanningError, match="must differ, 'p0_back' and 'p0' are the same part"):
         build_vkc(ur5, hammer, "p0_back", "p0", 0.0)
     with pytest.raises(PlanningError, match=r"no part 'p6_back'.*other sides \['p0_back', 'p2_back'"):
         build_vkc(ur5, hammer, "p6_back", "p0", 0.0)

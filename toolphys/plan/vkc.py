@@ -119,7 +119,7 @@ def build_vkc(robot, tool, affordance_part, functional_part, grasp_roll: float =
     ----------
     robot : `toolphys.assets.types.Robot`.
     tool : `toolphys.assets.types.Tool`.
-    affordance_part, functional_part : parts of ``tool`` (Part, name or index); must differ.
+    affordance_part, functional_part : parts of ``tool`` (Part, name, index or ``"<band>_back"``); must be different surfaces.
     grasp_roll : rotation of the grasp about the approach axis (rad).
 
     Raises
@@ -131,8 +131,8 @@ def build_vkc(robot, tool, affordance_part, functional_part, grasp_roll: float =
     aff = resolve_part(tool, affordance_part)
     fun = resolve_part(tool, functional_part)
     if same_part(aff.name, fun.name):
-        raise PlanningError(f"tool '{tool.name}': the affordance and functional parts must differ, both are "
-                            f"{aff.name.removesuffix('_back')!r}")
+        raise PlanningError(f"tool '{tool.name}': the affordance and functional parts must differ, "
+                            f"{aff.name!r} and {fun.name!r} are the same part")
     model = robot.model.copy()
     ee = model.frames[model.getFrameId(robot.ee_frame)]
     joint = int(ee.parentJoint)
