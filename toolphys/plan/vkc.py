@@ -119,7 +119,8 @@ def build_vkc(robot, tool, affordance_part, functional_part, grasp_roll: float =
     ----------
     robot : `toolphys.assets.types.Robot`.
     tool : `toolphys.assets.types.Tool`.
-    affordance_part, functional_part : parts of ``tool`` (Part, name, index or ``"<band>_back"``); must be different surfaces.
+    affordance_part, functional_part : parts of ``tool`` (Part, name, index or ``"<band>_back"``);
+        different surfaces.
     grasp_roll : rotation of the grasp about the approach axis (rad).
 
     Raises
