@@ -64,6 +64,7 @@ __all__ = [
     "BAND_RESULTANT",
     "BAND_SPREAD",
     "BACK_SUFFIX",
+    "front_name",
     "HAND_RADIUS",
     "HAND_DEPTH",
     "is_band",
@@ -221,6 +222,11 @@ BAND_SPREAD = 0.1
 
 #: suffix of the name of a band's other side (`back_side`)
 BACK_SUFFIX = "_back"
+
+def front_name(name: str) -> str:
+    """The name of the part whose surface ``name`` is: ``"p0"`` for ``"p0_back"`` and ``"p0"``."""
+    return name.removesuffix(BACK_SUFFIX)
+
 
 #: m: radius and depth of the space a hand needs beside a grasp (`back_side`)
 HAND_RADIUS = 0.02

@@ -53,8 +53,11 @@ def grasp_candidates(tool, parts=None, *, band_backs: bool = True) -> list[str]:
     names = [p.name for p in tool.parts] if parts is None else [getattr(p, "name", p) for p in parts]
     if not band_backs:
         return names
-    bands = {p.name for p in tool.parts if back_side(tool.mesh, p) is not None}
-    return list(dict.fromkeys(n for name in names for n in ([name, name + BACK_SUFFIX] if name in bands else [name])))
+    with_back = {p.name for p in tool.parts if back_side(tool.mesh, p) is not None}
+    grasps = []
+    for name in names:
+        grasps += [name, name + BACK_SUFFIX] if name in with_back else [name]
+    return list(dict.fromkeys(grasps))
 
 
 def strategy_combinations(tool, *, affordances=None, functionals=None, rolls=DEFAULT_ROLLS,

@@ -43,14 +43,17 @@ def _rot_z(a: float) -> np.ndarray:
 def resolve_part(tool, part):
     """A `Part` of ``tool`` from a Part, a name, an index or ``"<band>_back"`` (the other side of
     a band); `PlanningError` listing the valid names otherwise."""
-    from toolphys.assets.tool_parts import BACK_SUFFIX, back_side
+    from toolphys.assets.tool_parts import BACK_SUFFIX, back_side, front_name
 
     if hasattr(part, "frame") and hasattr(part, "normal"):
         return part
     for p in tool.parts:
         if p.name == part or (isinstance(part, int | np.integer) and p.index == int(part)):
             return p
-        if isinstance(part, str) and part == p.name + BACK_SUFFIX and (back := back_side(tool.mesh, p)) is not None:
+    if isinstance(part, str) and part.endswith(BACK_SUFFIX):
+        front = next((p for p in tool.parts if p.name == front_name(part)), None)
+        back = back_side(tool.mesh, front) if front is not None else None
+        if back is not None:
             return back
     backs = [p.name + BACK_SUFFIX for p in tool.parts if back_side(tool.mesh, p) is not None]
     raise PlanningError(f"tool '{tool.name}' has no part {part!r}; valid parts: {[p.name for p in tool.parts]}"
@@ -59,9 +62,9 @@ def resolve_part(tool, part):
 
 def same_part(a: str, b: str) -> bool:
     """Whether the part names ``a`` and ``b`` are the same surface (a band and its ``_back``)."""
-    from toolphys.assets.tool_parts import BACK_SUFFIX
+    from toolphys.assets.tool_parts import front_name
 
-    return a.removesuffix(BACK_SUFFIX) == b.removesuffix(BACK_SUFFIX)
+    return front_name(a) == front_name(b)
 
 
 def grasp_transform(affordance, grasp_roll: float) -> np.ndarray:
