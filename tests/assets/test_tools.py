@@ -127,6 +127,37 @@ def test_human_parts_exist(name):
     assert tool.part(tool.human_grasp) is not tool.part(tool.human_strike)
 
 
+@pytest.mark.parametrize("name", ["hammer", "mallet", "axe", "knife"])
+def test_a_handle_is_bands_around_the_x_axis_short_of_the_striking_part(name):
+    from toolphys.assets.tool_parts import is_band
+
+    tool = load_tool(name)
+    assert tool.human_grasp in tool.handle
+    strike = tool.part(tool.human_strike)
+    for part in map(tool.part, tool.handle):
+        assert is_band(tool.mesh, part)
+        assert abs(part.normal[0]) < 0.2  # across the handle, which runs along +x
+        assert part.center[0] < strike.center[0]
+    assert load_tool("rock").handle == ()
+
+
+def _hammer_with(tmp_path, line):
+    import shutil
+
+    folder = tmp_path / "hammer"
+    shutil.copytree(ROOT / "data" / "tools" / "hammer", folder)
+    toml = folder / "tool.toml"
+    toml.write_text("\n".join(line if ln.startswith("handle") else ln for ln in toml.read_text().splitlines()))
+    return folder
+
+
+def test_a_handle_naming_no_part_or_missing_the_persons_grasp_is_refused(tmp_path):
+    with pytest.raises(AssetError, match=r"no part 'p9'; valid: \['p0', 'p1'"):
+        load_tool(_hammer_with(tmp_path / "a", 'handle = ["p0", "p9"]'))
+    with pytest.raises(AssetError, match=r"human_grasp 'p3' is not one of its handle's parts \['p0', 'p2'\]"):
+        load_tool(_hammer_with(tmp_path / "b", 'handle = ["p0", "p2"]'))
+
+
 def test_hammer_strikes_with_its_face_along_minus_z():
     tool = load_tool("hammer")
     face = tool.part(tool.human_strike)

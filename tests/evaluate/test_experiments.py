@@ -64,12 +64,23 @@ def test_human_strategies_are_ranked_and_the_human_like_one_is_flagged(tmp_path)
     hammer = load_tool("hammer")
     valid = r.table.filter(pl.col("status") == "ok")
     assert np.all(np.diff(valid["total"].to_numpy()) >= 0)  # cheapest first
-    expected = (r.table["affordance"] == hammer.human_grasp) & (r.table["functional"] == hammer.human_strike)
-    assert r.table["human_like"].to_list() == expected.to_list()
+    # the person holds the handle anywhere along it, from either side, and strikes with the face
+    expected = [a.removesuffix("_back") in hammer.handle and f == hammer.human_strike
+                for a, f in zip(r.table["affordance"], r.table["functional"], strict=True)]
+    assert r.table["human_like"].to_list() == expected
+    assert any(expected) and not all(expected)
     human = valid.with_row_index("i").filter(pl.col("human_like"))
     assert r.human_rank == (int(human["i"][0]) if human.height else None)
     assert r.shown.height <= 4 and r.shown["total"][0] == valid["total"][0]
     assert _is_png(draw_human_strategies(r, tmp_path / "fig4.png"))
+
+
+def test_a_person_holds_a_tool_by_its_handle_or_else_by_its_grasp_part():
+    from toolphys.evaluate.experiments import persons_grasps
+
+    hammer, rock = load_tool("hammer"), load_tool("rock")
+    assert persons_grasps(hammer) == hammer.handle and hammer.human_grasp in hammer.handle
+    assert persons_grasps(rock) == (rock.human_grasp,)
 
 
 @pytest.fixture(scope="module")

@@ -6,13 +6,14 @@ grip's roll: the other striking parts and rolls either cannot reach the walnut o
 strategy is then checked independently of the planner with pinocchio.
 
 Over every grasp part the person's strategy is *not* among the cheapest in this model (Fig. 4 at
-full size, 40 knots, every handle band held from both sides: 25th of 61 valid strategies, total
-0.367 against 0.277 for holding the handle under the head, p4, and striking with the butt, p1; the
-same power grip further down the handle, p2_back → p6, is 11th at 0.330): strikes along the
-handle's axis (the butt, the head's end p5) cost less, because at the walnut the face strike
-needs the arm nearly straight (elbow at 30°), where shoulder and elbow barely move the face
-downwards, so the face's speed comes from the wrist at its 12 rad/s limits. The ranking asserted here is therefore the one among the person's
-own grip.
+full size, 40 knots, every handle band held from both sides: the cheapest strike of the handle
+with the face, p2_back → p6, is 11th of 61 valid strategies at 0.330, this grip p3 → p6 25th at
+0.367, against 0.277 for holding the handle under the head, p4, and striking with the butt, p1):
+strikes along the handle's axis (the butt, the head's end p5) cost less, because at the walnut,
+which lies below the resting hand, the face strike needs the arm nearly straight (elbow at 30°),
+where shoulder and elbow barely move the face downwards, so the face's speed comes from the wrist
+at its 12 rad/s limits. The ranking asserted here is therefore the one among the person's own
+grip.
 """
 
 import math

@@ -20,7 +20,8 @@ Every shipped mesh is stored in its *tool frame* (metres):
 
 ``tool.toml`` names the part a person grasps (``human_grasp``) and strikes or cuts with
 (``human_strike``): the parts holding the surface points nearest to its ``grasp_point`` and
-``strike_point`` (the handle's middle, the hammer face's centre, the knife's edge, …).
+``strike_point`` (the handle's middle, the hammer face's centre, the knife's edge, …), and may
+list the parts of its ``handle``.
 
 User meshes keep the frame they are given in.
 
@@ -152,12 +153,18 @@ def _from_folder(folder: Path, density, material) -> Tool:
         name=str(cfg["name"]), mesh=mesh, material=material, density=density, mass=mass,
         center_of_mass=com, inertia=inertia, parts=parts,
         human_grasp=cfg.get("human_grasp"), human_strike=cfg.get("human_strike"),
+        handle=tuple(str(n) for n in cfg.get("handle", ())),
         blade=bool(cfg.get("blade", False)),
         blade_normal=None if blade_normal is None else np.asarray(blade_normal, dtype=np.float64),
     )
     for key in ("human_grasp", "human_strike"):
         if getattr(tool, key) is not None:
             tool.part(getattr(tool, key))
+    for name in tool.handle:
+        tool.part(name)
+    if tool.handle and tool.human_grasp is not None and tool.human_grasp not in tool.handle:
+        raise AssetError(f"tool file '{toml_path}': human_grasp {tool.human_grasp!r} is not one of its handle's "
+                         f"parts {list(tool.handle)}")
     return tool
 
 

@@ -51,7 +51,9 @@ class Tool:
     ``mesh`` is a watertight, outward-oriented ``trimesh.Trimesh`` in the tool frame (m).
     ``inertia`` is the 3×3 inertia tensor about the centre of mass in tool-frame axes (kg m²).
     ``human_grasp`` / ``human_strike`` name the parts a person holds and strikes with (used by the
-    mimic baseline and by generated demonstrations), ``None`` for user meshes.
+    mimic baseline and by generated demonstrations), ``None`` for user meshes; ``handle`` names
+    the parts that make up its handle, anywhere along which a person may hold it (empty when it
+    has none or for user meshes).
     ``blade`` marks a cutting tool; ``blade_normal`` is then the (3,) unit normal of its blade
     plane in the tool frame (``None`` otherwise).
     """
@@ -66,6 +68,7 @@ class Tool:
     parts: tuple[Part, ...]
     human_grasp: str | None = None
     human_strike: str | None = None
+    handle: tuple[str, ...] = ()
     blade: bool = False
     blade_normal: np.ndarray | None = None
 

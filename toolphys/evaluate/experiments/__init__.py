@@ -23,6 +23,7 @@ from toolphys.evaluate.experiments.human_strategies import (
     HumanStrategies,
     draw_human_strategies,
     human_strategies,
+    persons_grasps,
 )
 from toolphys.evaluate.experiments.mimic_vs_best import (
     MimicVsBest,
@@ -49,6 +50,7 @@ __all__ = [
     "HumanStrategies",
     "human_strategies",
     "draw_human_strategies",
+    "persons_grasps",
     "MimicVsBest",
     "mimic_vs_best",
     "draw_mimic_vs_best",

@@ -3,9 +3,10 @@
 Every (grasp part, striking part, grasp roll) of the tool is planned for the ISB human arm
 (`toolphys.plan.search`) for one strike goal on its workspace's walnut; the strategies are ranked
 by total cost ``C_u + C_qdot + T`` and the ``n`` cheapest valid ones are reported with ``C_qdot``
-and ``C_u``. A strategy is *human-like* when it grasps the tool's ``human_grasp`` part and
-strikes with its ``human_strike`` part (for the hammer: the handle and the head's face), at any
-roll. The paper finds the human-like strategy the cheapest (its Strategy 1).
+and ``C_u``. A strategy is *human-like* when it does what a person does with the tool: grasps its
+handle (any of ``tool.handle``'s parts, from either side; the ``human_grasp`` part for a tool
+without a handle) and strikes with its ``human_strike`` part (for the hammer: the handle and the
+head's face), at any roll. The paper finds the human-like strategy the cheapest (its Strategy 1).
 """
 
 from __future__ import annotations
@@ -15,7 +16,15 @@ from pathlib import Path
 
 from toolphys.evaluate.experiments.settings import ExperimentSize, candidate_parts, strike_goal
 
-__all__ = ["HumanStrategies", "human_strategies", "draw_human_strategies"]
+__all__ = ["HumanStrategies", "human_strategies", "draw_human_strategies", "persons_grasps"]
+
+
+def persons_grasps(tool) -> tuple[str, ...]:
+    """The parts a person holds ``tool`` by: its handle's, or its ``human_grasp`` part when it has
+    no handle (empty when neither is known)."""
+    if tool.handle:
+        return tuple(tool.handle)
+    return () if tool.human_grasp is None else (tool.human_grasp,)
 
 
 @dataclass
@@ -50,7 +59,8 @@ class HumanStrategies:
 
 
 def human_strategies(*, tool: str = "hammer", robot: str = "human_arm", goal=None, n: int = 10,
-                     size: ExperimentSize | None = None, executor=None, seed: int = 0) -> HumanStrategies:
+                     size: ExperimentSize | None = None, executor=None, seed: int = 0,
+                     workspace=None) -> HumanStrategies:
     """Plan and rank every strategy of ``tool`` for the human arm (module docstring).
 
     Parameters
@@ -60,20 +70,28 @@ def human_strategies(*, tool: str = "hammer", robot: str = "human_arm", goal=Non
         problems are solved as compiled C).
     executor : concurrent.futures-style executor for the search (None: serial).
     seed : IK seed.
+    workspace : `toolphys.assets.types.Workspace`, where the table and the walnut are for the
+        person (default: the robot's own); the default goal strikes its walnut.
     """
+    import dataclasses
+
     import polars as pl
 
     from toolphys.assets import load_robot, load_target, load_tool
+    from toolphys.assets.tool_parts import BACK_SUFFIX
     from toolphys.plan import search
 
     size = size or ExperimentSize.full()
     arm, hammer = load_robot(robot), load_tool(tool)
+    if workspace is not None:
+        arm = dataclasses.replace(arm, workspace=workspace)
     goal = goal or strike_goal(arm, load_target("walnut"))
     parts = candidate_parts(hammer, size.max_parts)
     result = search(arm, hammer, goal, executor=executor, affordances=parts, functionals=parts, rolls=size.rolls,
                     knots=size.knots, seed=seed, compile=size.compile)
     table = result.table.with_columns(
-        ((pl.col("affordance") == hammer.human_grasp) & (pl.col("functional") == hammer.human_strike)).alias("human_like")
+        (pl.col("affordance").str.strip_suffix(BACK_SUFFIX).is_in(list(persons_grasps(hammer)))
+         & (pl.col("functional") == hammer.human_strike)).alias("human_like")
     )
     valid = table.filter(pl.col("status") == "ok").with_row_index("valid_rank")
     human = valid.filter(pl.col("human_like"))
