@@ -32,7 +32,7 @@ import trimesh
 
 from toolphys.assets.mesh_io import load_mesh, write_obj
 from toolphys.assets.paths import data_dir
-from toolphys.assets.tool_parts import compute_parts, part_at_point, save_parts
+from toolphys.assets.tool_parts import compute_parts, is_band, part_at_point, save_parts
 from toolphys.assets.tools import TOOL_DENSITIES
 from toolphys.errors import AssetError
 
@@ -53,6 +53,9 @@ class ToolShape:
     +x, thumb towards the head (+x) and fingers curled the way the striking face points (−z),
     has its palm's outward normal along thumb × fingers = x × (−z) = +y: the palm lies against
     the handle's −y side (``palm_side = (0, −1, 0)``; see tests/plan/test_human_grip.py).
+    handle_end : x (m, tool frame) where the handle meets the head or blade, or None (no
+    handle): the bands (`toolphys.assets.tool_parts.is_band`) whose centre lies short of it are
+    the tool's ``handle``, anywhere along which a person may hold it.
     min_edge : seam edges shorter than this (m) are collapsed (0: the shape has no seams).
     features : declared parts (name → faces) kept whole by the segmentation, e.g. a cutting edge.
     origin : ``"grip"`` (built in the tool frame), ``"com"`` (no handle: translated so that the
@@ -72,6 +75,7 @@ class ToolShape:
     n_parts: int = 8
     features: Callable[[trimesh.Trimesh], dict[str, np.ndarray]] | None = None
     min_edge: float = 4.5e-4
+    handle_end: float | None = None
 
 
 # ---------------------------------------------------------------------------------------------
@@ -482,6 +486,7 @@ SHAPES: dict[str, tuple[ToolShape, object]] = {
             "hammer", "steel",
             "all-steel hammer, 0.33 m, flat striking face (normal −z) at the far end",
             grasp_point=(0.14, 0.0, -0.011), strike_point=(0.285, 0.0, -0.045), palm_side=(0.0, -1.0, 0.0),
+            handle_end=0.26,
         ),
         hammer,
     ),
@@ -491,13 +496,15 @@ SHAPES: dict[str, tuple[ToolShape, object]] = {
             "all-steel chef's knife, 0.26 m, cutting edge facing −z, blade plane normal ±y",
             grasp_point=(0.05, 0.0, -0.011), strike_point=(0.17, 0.0, -0.0245),
             blade=True, blade_normal=(0.0, 1.0, 0.0), features=knife_features, n_parts=10, min_edge=0.0,
+            handle_end=0.10,
         ),
         knife,
     ),
     "axe": (
         ToolShape("axe", "steel", "all-steel hatchet, 0.37 m, cutting edge facing −z, blade plane normal ±y",
                   grasp_point=(0.15, 0.0, -0.012), strike_point=(0.335, 0.0, -0.068),
-                  blade=True, blade_normal=(0.0, 1.0, 0.0), features=axe_features, n_parts=10),
+                  blade=True, blade_normal=(0.0, 1.0, 0.0), features=axe_features, n_parts=10,
+                  handle_end=0.29),
         axe,
     ),
     "frying_pan": (
@@ -527,7 +534,7 @@ SHAPES: dict[str, tuple[ToolShape, object]] = {
     ),
     "mallet": (
         ToolShape("mallet", "wood", "beech mallet, 0.33 m, striking face (normal −z) at the far end",
-                  grasp_point=(0.12, 0.0, -0.013), strike_point=(0.29, 0.0, -0.06)),
+                  grasp_point=(0.12, 0.0, -0.013), strike_point=(0.29, 0.0, -0.06), handle_end=0.25),
         mallet,
     ),
     "spatula": (
@@ -597,7 +604,8 @@ def grasp_part(mesh: trimesh.Trimesh, parts, grasp_point, palm_side=None):
     return min(facing, key=lambda p: (distance(p), p.index))
 
 
-def _toml(shape: ToolShape, density: float, grasp: str, strike: str, grasp_point, strike_point) -> str:
+def _toml(shape: ToolShape, density: float, grasp: str, strike: str, handle: list[str], grasp_point,
+          strike_point) -> str:
     def vec(v):
         return "[" + ", ".join(f"{float(c):.6g}" for c in v) + "]"
 
@@ -609,6 +617,7 @@ def _toml(shape: ToolShape, density: float, grasp: str, strike: str, grasp_point
         f'material = "{shape.material}"',
         f"density = {density:.6g}  # kg/m^3",
         f'human_grasp = "{grasp}"',
+        *([f"handle = {json.dumps(handle)}  # the parts of the handle, where a person may hold it"] if handle else []),
         f'human_strike = "{strike}"',
         f"grasp_point = {vec(grasp_point)}  # m, tool frame",
         f"strike_point = {vec(strike_point)}  # m, tool frame",
@@ -641,8 +650,10 @@ def build_tool(name: str, out: Path) -> Path:
     save_parts(folder / "parts.json", mesh, parts)
     grasp = grasp_part(mesh, parts, grasp_point, shape.palm_side).name
     strike = part_at_point(mesh, parts, strike_point).name
+    handle = [] if shape.handle_end is None else \
+        [p.name for p in parts if is_band(mesh, p) and p.center[0] < shape.handle_end]
     density = TOOL_DENSITIES[shape.material]
-    (folder / "tool.toml").write_text(_toml(shape, density, grasp, strike, grasp_point, strike_point))
+    (folder / "tool.toml").write_text(_toml(shape, density, grasp, strike, handle, grasp_point, strike_point))
     return folder
 
 

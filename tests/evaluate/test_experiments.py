@@ -83,6 +83,27 @@ def test_a_person_holds_a_tool_by_its_handle_or_else_by_its_grasp_part():
     assert persons_grasps(rock) == (rock.human_grasp,)
 
 
+def test_human_placement_ranks_the_person_where_fig4_does_and_finds_nothing_out_of_reach(tmp_path):
+    from toolphys.evaluate.experiments import (
+        draw_human_placement,
+        human_placement,
+        human_strategies,
+    )
+
+    size = dataclasses.replace(TINY, rolls=(1.5 * math.pi,), knots=12)
+    r = human_placement(heights=(0.80,), distances=(0.40, 1.50), size=size)
+    assert r.table.height == 2 and r.default == pytest.approx((0.80, 0.40))
+    own, far = r.table.row(0, named=True), r.table.row(1, named=True)
+    fig4 = human_strategies(size=size)  # the arm's own workspace: the same search
+    assert (own["valid"], own["human_rank"]) == (fig4.valid, fig4.human_rank) and own["valid"] > 0
+    assert own["best_total"] == pytest.approx(fig4.shown["total"][0])
+    # 1.5 m in front of the pelvis is beyond the arm (0.63 m) and the hammer (0.33 m) from the shoulder
+    assert (far["valid"], far["human_rank"], far["best"]) == (0, None, None)
+    assert _is_png(draw_human_placement(r, tmp_path / "placement.png"))
+    with pytest.raises(ConfigError, match=r"distances must be one or more positive lengths \(m\), got \[\]"):
+        human_placement(distances=())
+
+
 @pytest.fixture(scope="module")
 def mimic():
     from toolphys.evaluate.experiments import mimic_vs_best

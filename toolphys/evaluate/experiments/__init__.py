@@ -4,7 +4,8 @@
 * `mimic_vs_best` — Fig. 6a: robots mimicking the person versus the best strategy found;
 * `unconventional_tools` — Fig. 7: the best cost of every object for each robot, ranked;
 * `carrot_cutting` — Fig. 8: the knife with and without the orientation goal, the hammer as a knife;
-* `success_rates` — Table I: execution in simulation, success rates with Wilson 95 % intervals.
+* `success_rates` — Table I: execution in simulation, success rates with Wilson 95 % intervals;
+* `human_placement` — beyond the paper: Fig. 4's ranking over where the walnut lies for the person.
 
 `reproduce` runs all five into one folder with ``report.md``; `ExperimentSize` holds the sizes (grasp rolls, parts, trials, steps, mesh) of a full or quick run.
 The modules import their heavy dependencies (casadi, pinocchio, the simulator) inside the
@@ -18,6 +19,11 @@ from toolphys.evaluate.experiments.carrot_cutting import (
     CarrotCutting,
     carrot_cutting,
     draw_carrot_cutting,
+)
+from toolphys.evaluate.experiments.human_placement import (
+    HumanPlacement,
+    draw_human_placement,
+    human_placement,
 )
 from toolphys.evaluate.experiments.human_strategies import (
     HumanStrategies,
@@ -51,6 +57,9 @@ __all__ = [
     "human_strategies",
     "draw_human_strategies",
     "persons_grasps",
+    "HumanPlacement",
+    "human_placement",
+    "draw_human_placement",
     "MimicVsBest",
     "mimic_vs_best",
     "draw_mimic_vs_best",
