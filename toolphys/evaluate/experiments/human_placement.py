@@ -20,7 +20,8 @@ from toolphys.evaluate.experiments.settings import ExperimentSize
 
 __all__ = ["HumanPlacement", "human_placement", "draw_human_placement", "DEFAULT_HEIGHTS", "DEFAULT_DISTANCES"]
 
-#: m: table tops from a standing workbench (0.80) to a seated person's table seen standing (1.05)
+#: m: table tops from a standing workbench (0.80, 0.58 m below the shoulder) to 0.33 m below the
+#: shoulder (1.05), where a seated person's table is
 DEFAULT_HEIGHTS = (0.80, 0.95, 1.05)
 #: m: the walnut in front of the pelvis, from below the resting hand (0.40) to the reach's edge
 DEFAULT_DISTANCES = (0.40, 0.50, 0.60, 0.70)
