@@ -22,6 +22,15 @@ def failing_trial(spec):
     return square_trial(spec)
 
 
+def wrapped_interrupt_trial(spec):
+    """Raise what a Ctrl-C inside a numba-compiled function raises: a ``SystemError`` caused by
+    the ``KeyboardInterrupt``."""
+    try:
+        raise KeyboardInterrupt
+    except KeyboardInterrupt as exc:
+        raise SystemError("CPUDispatcher(<function f>) returned a result with an exception set") from exc
+
+
 def counted_trial(spec):
     """Leave one file per call in ``spec['calls']``, sleep ``spec['sleep']`` s, return x²."""
     calls = Path(spec["calls"])

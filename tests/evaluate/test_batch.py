@@ -19,6 +19,7 @@ from tests.evaluate.batch_trials import (
     failing_trial,
     square_trial,
     suicidal_trial,
+    wrapped_interrupt_trial,
 )
 from toolphys import ConfigError, EvaluationError
 from toolphys.evaluate.batch import (
@@ -26,6 +27,7 @@ from toolphys.evaluate.batch import (
     load_records,
     record_path,
     run_batch,
+    run_trial,
     trial_key,
     write_atomic,
 )
@@ -108,6 +110,15 @@ def test_a_failing_trial_is_recorded_and_the_rest_finish(tmp_path):
     assert "raise ValueError" in failure.traceback and "batch_trials.py" in failure.traceback
     assert TrialRecord.from_json(record_path(tmp_path, failure.key).read_text()) == failure
     assert [r.result["square"] for r in report.records if r.status == "ok"] == [0, 1, 4, 16, 25]
+
+
+def test_an_interrupt_wrapped_by_compiled_code_is_not_a_failed_trial(tmp_path):
+    spec = {"x": 1}
+    with pytest.raises(KeyboardInterrupt):
+        run_trial(wrapped_interrupt_trial, spec, tmp_path)
+    assert not record_path(tmp_path, trial_key(spec)).exists()  # not finished: it runs again on resume
+    failed = run_trial(failing_trial, {"x": 3}, tmp_path)  # a failure proper is still recorded
+    assert failed.status == "failed" and record_path(tmp_path, failed.key).exists()
 
 
 def test_failed_trials_are_retried_only_when_asked(tmp_path):

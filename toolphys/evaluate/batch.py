@@ -199,11 +199,25 @@ def _function_name(fn: Callable) -> str:
     return f"{getattr(inner, '__module__', '?')}:{getattr(inner, '__qualname__', repr(inner))}"
 
 
+def _interruption(exc: BaseException) -> BaseException | None:
+    """The ``KeyboardInterrupt`` or ``SystemExit`` that caused ``exc`` (searched along its
+    ``__cause__`` / ``__context__`` chain), None when it was not an interruption."""
+    seen = set()
+    while exc is not None and id(exc) not in seen:
+        if isinstance(exc, KeyboardInterrupt | SystemExit):
+            return exc
+        seen.add(id(exc))
+        exc = exc.__cause__ or exc.__context__
+    return None
+
+
 def run_trial(trial: Callable[[dict], object], spec: dict, out: Path) -> TrialRecord:
     """Run ``trial(spec)`` and write its record to ``out/trials/KEY.json`` (in the worker).
 
     Any ``Exception`` from the trial is caught and recorded as ``failed`` with its traceback;
-    ``KeyboardInterrupt`` and ``SystemExit`` pass through and leave no record (not finished).
+    ``KeyboardInterrupt`` and ``SystemExit`` pass through and leave no record (not finished),
+    also when a library wraps them in another exception (numba's compiled functions turn a Ctrl-C
+    into ``SystemError: … returned a result with an exception set``).
     A result that is not JSON serialisable is a failure of the trial too.
     """
     key = trial_key(spec)
@@ -215,6 +229,9 @@ def run_trial(trial: Callable[[dict], object], spec: dict, out: Path) -> TrialRe
                              wall_time=time.perf_counter() - start)
         text = record.to_json()
     except Exception as exc:  # noqa: BLE001 - a failing trial is data, not a crash of the batch
+        stop = _interruption(exc)
+        if stop is not None:
+            raise stop from exc
         record = TrialRecord(
             key, dict(spec), "failed", error=f"{type(exc).__name__}: {exc}",
             traceback=traceback.format_exc(), trial=name, wall_time=time.perf_counter() - start,
