@@ -60,7 +60,12 @@ def test_candidate_parts_keep_the_persons_parts_and_the_largest():
 def test_human_strategies_are_ranked_and_the_human_like_one_is_flagged(tmp_path):
     from toolphys.evaluate.experiments import human_strategies
 
-    r = human_strategies(size=dataclasses.replace(TINY, rolls=(1.5 * math.pi,)), n=3)  # the right hand's power grip
+    from toolphys.assets.types import Workspace
+
+    # a high table 0.5 m ahead, where the face strike is reachable at two rolls (1.5π: the right
+    # hand's power grip); the cheapest valid strategy is executed on the coarse walnut
+    size = dataclasses.replace(TINY, rolls=(0.0, 1.5 * math.pi), knots=12, verified=1)
+    r = human_strategies(size=size, n=3, workspace=Workspace(0.95, np.array([0.5, -0.25, 0.95])))
     hammer = load_tool("hammer")
     valid = r.table.filter(pl.col("status") == "ok")
     assert np.all(np.diff(valid["total"].to_numpy()) >= 0)  # cheapest first
@@ -71,8 +76,14 @@ def test_human_strategies_are_ranked_and_the_human_like_one_is_flagged(tmp_path)
     assert any(expected) and not all(expected)
     human = valid.with_row_index("i").filter(pl.col("human_like"))
     assert r.human_rank == (int(human["i"][0]) if human.height else None)
-    assert r.shown.height <= 4 and r.shown["total"][0] == valid["total"][0]
+    assert r.shown.height <= 4 and r.shown["total"][0] == valid["total"][0] and valid.height >= 2
+    assert r.verified == 1 and valid["effect"].null_count() == valid.height - 1
+    # the person's face strike at 2.5 m/s cracks the walnut, as the demonstrations' do
+    assert valid["human_like"][0] and (valid["effect"][0], valid["produces_effect"][0]) == ("cracked", True)
+    assert (r.effective, r.effective_rank) == (1, 0)
     assert _is_png(draw_human_strategies(r, tmp_path / "fig4.png"))
+    with pytest.raises(ConfigError, match="verified must be at least 0, got -1"):
+        ExperimentSize(verified=-1)
 
 
 def test_a_person_holds_a_tool_by_its_handle_or_else_by_its_grasp_part():

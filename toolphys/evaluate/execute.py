@@ -107,7 +107,7 @@ def _material_dict(material) -> dict:
 
 
 def execute(strategy, task, *, material=None, seed: int = 0, record=None, steps: int | None = None,
-            target: str | None = None, out=None, progress: bool = False) -> Trial:
+            target: str | None = None, out=None, progress: bool = False, workspace=None) -> Trial:
     """Simulate a planned strategy on a task and classify the outcome.
 
     Parameters
@@ -122,6 +122,8 @@ def execute(strategy, task, *, material=None, seed: int = 0, record=None, steps:
     target : a target name replacing the task's (e.g. ``"walnut_coarse"``).
     out : folder to save the trace in (``trace_path``), or None.
     progress : show the simulator's progress bar.
+    workspace : where the task frame sits in the robot's world (a
+        `toolphys.assets.types.Workspace`; default the robot's own, as `strategy_motion`).
 
     Returns
     -------
@@ -150,7 +152,7 @@ def execute(strategy, task, *, material=None, seed: int = 0, record=None, steps:
     identity["material"] = _material_dict(mat)
     trace_path = None if out is None else Path(out)
     try:
-        demo = strategy_motion(strategy, target=target_asset)
+        demo = strategy_motion(strategy, target=target_asset, workspace=workspace)
         identity["strike_speed"] = float(demo.meta["strike_speed"])
         trace = simulate(task, demo, steps=steps, material=mat, seed=seed, progress=progress, out=trace_path)
     except ToolphysError as exc:

@@ -65,8 +65,14 @@ def _human(r) -> list[str]:
     rank = "no human-like strategy is valid" if r.human_rank is None else \
         f"the cheapest human-like strategy ranks {r.human_rank + 1} of {r.valid} valid"
     cols = ["rank", "affordance", "functional", "grasp_roll", "C_qdot", "C_u", "T", "total", "human_like"]
-    return [f"{r.robot} + {r.tool}, {r.table.height} strategies planned, {r.valid} valid; {rank}.", "",
-            markdown_table(r.shown, cols)]
+    lines = [f"{r.robot} + {r.tool}, {r.table.height} strategies planned, {r.valid} valid; {rank}."]
+    if r.verified:
+        among = "none of them is human-like" if r.effective_rank is None else \
+            f"among those the cheapest human-like strategy ranks {r.effective_rank + 1}"
+        lines.append(f"Executed in the simulator, {r.effective} of the {r.verified} cheapest valid strategies produce "
+                     f"the effect; {among}.")
+        cols.append("effect")
+    return [*lines, "", markdown_table(r.shown, cols)]
 
 
 def _mimic(r) -> list[str]:

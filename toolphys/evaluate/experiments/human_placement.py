@@ -33,7 +33,9 @@ class HumanPlacement:
 
     table : polars DataFrame, one row per placement: ``height``, ``distance`` (m), ``valid``
         (strategies), ``human_rank`` (0 = cheapest, null when no human-like strategy is valid),
-        ``human`` (its parts, ``"p2_back→p6"``), ``human_total``, ``best`` and ``best_total``
+        ``effective_rank`` (among the executed strategies that produce the effect, null when
+        none is executed or human-like), ``human`` (its parts, ``"p2_back→p6"``),
+        ``human_total``, ``best`` and ``best_total``
         (the cheapest strategy's parts and cost, null when none is valid).
     default : ``(height, distance)`` of the robot's own workspace.  robot, tool : names.
     """
@@ -46,14 +48,15 @@ class HumanPlacement:
 
 def human_placement(*, heights=DEFAULT_HEIGHTS, distances=DEFAULT_DISTANCES, tool: str = "hammer",
                     robot: str = "human_arm", size: ExperimentSize | None = None, executor=None, seed: int = 0,
-                    progress=None) -> HumanPlacement:
+                    verified: int = 0, progress=None) -> HumanPlacement:
     """Rank the person's strategy at every placement (module docstring).
 
     Parameters
     ----------
     heights : table-top heights (m, world z), each above 0.  distances : walnut distances in
         front of the pelvis (m), each above 0.
-    tool, robot, size, executor, seed : as for `human_strategies`.
+    tool, robot, size, executor, seed, verified : as for `human_strategies` (by default no
+        strategy is executed: the ranking by planned cost).
     progress : optional callable ``progress(n_done, n_total)`` over the placements.
     """
     import numpy as np
@@ -70,12 +73,13 @@ def human_placement(*, heights=DEFAULT_HEIGHTS, distances=DEFAULT_DISTANCES, too
     lateral = float(own.target_position[1])
     rows, cells = [], [(h, d) for h in heights for d in distances]
     for i, (h, d) in enumerate(cells):
-        r = human_strategies(tool=tool, robot=robot, size=size, executor=executor, seed=seed,
+        r = human_strategies(tool=tool, robot=robot, size=size, executor=executor, seed=seed, verified=verified,
                              workspace=Workspace(h, np.array([d, lateral, h])))
         valid = r.table.filter(pl.col("status") == "ok")
         human = valid.filter(pl.col("human_like")).head(1)
         rows.append({
             "height": h, "distance": d, "valid": valid.height, "human_rank": r.human_rank,
+            "effective_rank": r.effective_rank,
             "human": f"{human['affordance'][0]}→{human['functional'][0]}" if human.height else None,
             "human_total": float(human["total"][0]) if human.height else None,
             "best": f"{valid['affordance'][0]}→{valid['functional'][0]}" if valid.height else None,
@@ -84,6 +88,7 @@ def human_placement(*, heights=DEFAULT_HEIGHTS, distances=DEFAULT_DISTANCES, too
         if progress is not None:
             progress(i + 1, len(cells))
     schema = {"height": pl.Float64, "distance": pl.Float64, "valid": pl.Int64, "human_rank": pl.Int64,
+              "effective_rank": pl.Int64,
               "human": pl.String, "human_total": pl.Float64, "best": pl.String, "best_total": pl.Float64}
     return HumanPlacement(table=pl.DataFrame(rows, schema=schema),
                           default=(float(own.table_height), float(own.target_position[0])), robot=robot, tool=tool)

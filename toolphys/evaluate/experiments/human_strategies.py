@@ -7,6 +7,12 @@ and ``C_u``. A strategy is *human-like* when it does what a person does with the
 handle (any of ``tool.handle``'s parts, from either side; the ``human_grasp`` part for a tool
 without a handle) and strikes with its ``human_strike`` part (for the hammer: the handle and the
 head's face), at any roll. The paper finds the human-like strategy the cheapest (its Strategy 1).
+
+The cost ranks strategies that reach the planner's goal (a velocity at the contact), which is
+learned from face strikes and says nothing of the striking part's shape; whether a strategy
+produces the effect is the simulator's to say. The ``verified`` cheapest valid strategies are
+therefore executed on the task (`toolphys.evaluate.execute`, the size's walnut and steps), and
+the person's strategy is also ranked among those that crack the walnut (``effective_rank``).
 """
 
 from __future__ import annotations
@@ -16,7 +22,7 @@ from pathlib import Path
 
 from toolphys.evaluate.experiments.settings import ExperimentSize, candidate_parts, strike_goal
 
-__all__ = ["HumanStrategies", "human_strategies", "draw_human_strategies", "persons_grasps"]
+__all__ = ["HumanStrategies", "human_strategies", "draw_human_strategies", "persons_grasps", "effect_of"]
 
 
 def persons_grasps(tool) -> tuple[str, ...]:
@@ -38,6 +44,11 @@ class HumanStrategies:
     human_rank : rank (0 = cheapest) of the cheapest valid human-like strategy among the valid
         ones, None when none is valid.
     robot, tool : names.  goal : the `GoalSpec` planned for.
+    verified : how many of the cheapest valid strategies were executed in the simulator; the
+        table's ``effect`` (the effect rule's label) and ``produces_effect`` (the task's success
+        effect) are filled for those and null for the others.
+    effective_rank : rank (0 = cheapest) of the cheapest human-like strategy among the executed
+        ones that produce the effect, None when none of those is human-like.
     """
 
     table: object
@@ -46,6 +57,15 @@ class HumanStrategies:
     robot: str
     tool: str
     goal: object
+    verified: int = 0
+    effective_rank: int | None = None
+
+    @property
+    def effective(self) -> int:
+        """How many of the executed strategies produce the effect."""
+        import polars as pl
+
+        return self.table.filter(pl.col("produces_effect").fill_null(False)).height if self.verified else 0
 
     @property
     def human_is_cheapest(self) -> bool:
@@ -58,9 +78,19 @@ class HumanStrategies:
         return self.table.filter(pl.col("status") == "ok").height
 
 
+def effect_of(strategy, task: str, steps: int, target: str, seed: int, workspace) -> tuple[str | None, bool]:
+    """``(effect label, whether it is the task's success effect)`` of executing ``strategy`` on
+    ``task`` with ``target`` for ``steps`` steps, the task frame at ``workspace`` (a job for an
+    executor's worker)."""
+    from toolphys.evaluate.execute import execute
+
+    trial = execute(strategy, task, steps=steps, target=target, seed=seed, workspace=workspace)
+    return trial.effect, bool(trial.success)
+
+
 def human_strategies(*, tool: str = "hammer", robot: str = "human_arm", goal=None, n: int = 10,
                      size: ExperimentSize | None = None, executor=None, seed: int = 0,
-                     workspace=None) -> HumanStrategies:
+                     workspace=None, task: str = "walnut", verified: int | None = None) -> HumanStrategies:
     """Plan and rank every strategy of ``tool`` for the human arm (module docstring).
 
     Parameters
@@ -72,6 +102,8 @@ def human_strategies(*, tool: str = "hammer", robot: str = "human_arm", goal=Non
     seed : IK seed.
     workspace : `toolphys.assets.types.Workspace`, where the table and the walnut are for the
         person (default: the robot's own); the default goal strikes its walnut.
+    task : the task the strategies are executed on.  verified : how many of the cheapest valid
+        strategies to execute (default ``size.verified``; 0: none).
     """
     import dataclasses
 
@@ -96,16 +128,41 @@ def human_strategies(*, tool: str = "hammer", robot: str = "human_arm", goal=Non
     valid = table.filter(pl.col("status") == "ok").with_row_index("valid_rank")
     human = valid.filter(pl.col("human_like"))
     human_rank = int(human["valid_rank"][0]) if human.height else None
-    shown = valid.head(n)
+    verified = size.verified if verified is None else int(verified)
+    table, effective_rank, verified = _verify(table, valid.head(verified), result.strategies, task,
+                                              (size.steps, size.target, seed, arm.workspace), executor)
+    shown = table.filter(pl.col("status") == "ok").head(n)
     if human.height and human_rank >= n:
-        shown = pl.concat([shown, human.head(1)])
-    return HumanStrategies(table=table, shown=shown.drop("valid_rank"), human_rank=human_rank, robot=arm.name,
-                           tool=hammer.name, goal=goal)
+        shown = pl.concat([shown, table.filter(pl.col("status") == "ok").filter(pl.col("human_like")).head(1)])
+    return HumanStrategies(table=table, shown=shown, human_rank=human_rank, robot=arm.name, tool=hammer.name,
+                           goal=goal, verified=verified, effective_rank=effective_rank)
+
+
+def _verify(table, cheapest, strategies, task, jobs, executor):
+    """Execute the ``cheapest`` rows' strategies (`effect_of` with ``jobs = (steps, target, seed,
+    workspace)``); the table with ``effect`` and ``produces_effect``, the person's rank among
+    those producing the effect, and how many were executed."""
+    import polars as pl
+
+    by_key = {(s.affordance, s.functional, s.grasp_roll): s for s in strategies}
+    chosen = [by_key[(r["affordance"], r["functional"], r["grasp_roll"])] for r in cheapest.iter_rows(named=True)]
+    if executor is None:
+        outcomes = [effect_of(s, task, *jobs) for s in chosen]
+    else:
+        outcomes = [f.result() for f in [executor.submit(effect_of, s, task, *jobs) for s in chosen]]
+    executed = pl.DataFrame({"rank": cheapest["rank"], "effect": [e for e, _ in outcomes],
+                             "produces_effect": [ok for _, ok in outcomes]},
+                            schema={"rank": table.schema["rank"], "effect": pl.String, "produces_effect": pl.Boolean})
+    table = table.join(executed, on="rank", how="left", maintain_order="left")
+    effective = table.filter(pl.col("produces_effect").fill_null(False)).with_row_index("effective_rank")
+    human = effective.filter(pl.col("human_like"))
+    return table, (int(human["effective_rank"][0]) if human.height else None), len(chosen)
 
 
 def draw_human_strategies(result: HumanStrategies, path) -> Path:
     """Stacked bars of ``C_qdot`` and ``C_u`` (and ``T``) of the shown strategies, cheapest
-    first, the human-like ones outlined in black; written as a PNG."""
+    first, the human-like ones outlined in black, each labelled with its effect when it was
+    executed; written as a PNG."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -117,8 +174,9 @@ def draw_human_strategies(result: HumanStrategies, path) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     fig, ax = plt.subplots(figsize=(max(6.0, 0.7 * max(shown.height, 1) + 2), 4.0))
     x = np.arange(shown.height)
-    labels = [f"{i + 1}\n{a}→{f}\n{r:.2f}" for i, (a, f, r) in
-              enumerate(zip(shown["affordance"], shown["functional"], shown["grasp_roll"], strict=True))]
+    effects = shown["effect"] if "effect" in shown.columns else [None] * shown.height
+    labels = [f"{i + 1}\n{a}→{f}\n{r:.2f}" + (f"\n{e}" if e else "") for i, (a, f, r, e) in
+              enumerate(zip(shown["affordance"], shown["functional"], shown["grasp_roll"], effects, strict=True))]
     c_qdot, c_u, T = (shown[c].to_numpy() for c in ("C_qdot", "C_u", "T"))
     edges = ["black" if h else "none" for h in shown["human_like"]]
     ax.bar(x, c_qdot, color="#4c72b0", edgecolor=edges, linewidth=2, label="C_q̇")
@@ -127,6 +185,9 @@ def draw_human_strategies(result: HumanStrategies, path) -> Path:
     ax.set_xticks(x, labels, fontsize=7)
     ax.set_ylabel("cost (dimensionless)")
     rank = "none valid" if result.human_rank is None else f"human-like rank {result.human_rank + 1}"
+    if result.verified:
+        rank += (f"; {result.effective_rank + 1} of the {result.effective} that produce the effect"
+                 if result.effective_rank is not None else f"; none of the {result.effective} that produce the effect")
     ax.set_title(f"{result.robot} + {result.tool}: cheapest strategies\n(black outline: human-like; {rank})", fontsize=10)
     ax.legend()
     fig.tight_layout()

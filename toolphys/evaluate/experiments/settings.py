@@ -32,7 +32,8 @@ class ExperimentSize:
     part (the largest by area, always with the person's parts), None for all.  knots : OCP
     intervals.  trials : Table I trials per robot and planner.  steps : simulated steps per
     trial.  target : the walnut mesh simulated.  randomize : spread of the fracture parameters.
-    tools : the objects of Fig. 7.  robots : the robots of Fig. 6a, 7 and Table I.  compile :
+    tools : the objects of Fig. 7.  robots : the robots of Fig. 6a, 7 and Table I.  verified :
+    Fig. 4's cheapest strategies executed on the walnut (target, steps as above).  compile :
     solve compiled C (`toolphys.plan.compiled`: about 5x faster per solve after a one-off build
     of tens of seconds per robot, knots and goal mode, cached on disk).
     """
@@ -47,6 +48,7 @@ class ExperimentSize:
     tools: tuple = ("axe", "frying_pan", "hammer", "knife", "mallet", "mug", "pliers", "rock", "screwdriver",
                     "spatula", "toy_duck", "wrench")
     robots: tuple = ("baxter_right", "ur5")
+    verified: int = 20
     compile: bool = True
 
     def __post_init__(self):
@@ -57,6 +59,8 @@ class ExperimentSize:
         for name in ("knots", "trials", "steps"):
             if int(getattr(self, name)) < 1:
                 raise ConfigError(f"ExperimentSize: {name} must be at least 1, got {getattr(self, name)}")
+        if int(self.verified) < 0:
+            raise ConfigError(f"ExperimentSize: verified must be at least 0, got {self.verified}")
         if not 0.0 <= self.randomize < 1.0:
             raise ConfigError(f"ExperimentSize: randomize must lie in [0, 1), got {self.randomize}")
 
@@ -71,7 +75,7 @@ class ExperimentSize:
         short trials), with the full run's four grasp rolls: the right hand's power grip on the
         hammer's handle is 3π/2 (Fig. 4's person), and the UR5's cheapest face strike (Table I's
         ours) is at π."""
-        return cls(max_parts=3, knots=40, trials=4, steps=45, target="walnut_coarse",
+        return cls(max_parts=3, knots=40, trials=4, steps=45, target="walnut_coarse", verified=6,
                    tools=("axe", "frying_pan", "hammer", "mallet", "mug", "pliers", "rock", "spatula", "toy_duck",
                           "wrench"))
 
