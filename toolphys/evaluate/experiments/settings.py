@@ -2,7 +2,8 @@
 
 The full sizes follow the paper: every part of a tool as grasp and as striking part, four grasp
 rolls, 40 knots, twelve objects, 50 trials per robot and planner of 200 steps on the 1229-vertex
-walnut with fracture parameters randomised by ±10 %. The quick sizes keep every experiment and
+walnut with fracture parameters randomised by ±10 %, and Fig. 4's 20 cheapest strategies executed
+on that walnut (beyond the paper). The quick sizes keep every experiment and
 every comparison but search fewer parts and rolls and run fewer, shorter trials on the coarse
 walnut, and rank ten of the twelve objects (not the knife and the screwdriver), so that all five
 finish in minutes.
