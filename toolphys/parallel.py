@@ -4,7 +4,10 @@
 context manager), and :func:`as_completed` iterates finished futures of any backend:
 
 * ``"local"`` (default): a process pool on this machine, ``workers`` processes (default: the
-  number of cores).
+  number of cores). Its workers ignore SIGINT, so that Ctrl-C interrupts the calling process alone
+  (a worker killed by the signal would look like a crashed one to
+  `toolphys.evaluate.batch.run_batch`, which restarts the pool); the caller then stops the pool's
+  calls with :func:`terminate`.
 * ``"dask"``: a Dask distributed cluster at ``address`` (``tcp://host:port``) or, when no address
   is given, a ``LocalCluster`` started for the executor's lifetime. Needs the ``cluster`` extra.
 * ``"serial"``: runs each call in this process when it is submitted (debugging, tests).
@@ -19,10 +22,11 @@ from __future__ import annotations
 import concurrent.futures as cf
 import multiprocessing
 import os
+import signal
 
 from toolphys.errors import ConfigError
 
-__all__ = ["make_executor", "as_completed", "EXECUTORS", "default_workers"]
+__all__ = ["make_executor", "as_completed", "terminate", "EXECUTORS", "default_workers"]
 
 EXECUTORS = ("local", "dask", "serial")
 
@@ -104,8 +108,24 @@ def make_executor(kind: str = "local", *, workers: int | None = None, address: s
     if kind == "dask":
         return DaskExecutor(address, workers)
     return cf.ProcessPoolExecutor(
-        max_workers=workers or default_workers(), mp_context=multiprocessing.get_context("spawn")
+        max_workers=workers or default_workers(), mp_context=multiprocessing.get_context("spawn"),
+        initializer=_ignore_interrupts,
     )
+
+
+def _ignore_interrupts() -> None:
+    """Worker initializer: SIGINT (Ctrl-C sent to the whole process group) is the caller's."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def terminate(executor) -> None:
+    """Stop an executor now: cancel what is queued and, for the local pool, terminate its worker
+    processes (SIGTERM), so that their running calls end unfinished; other executors are shut
+    down without waiting."""
+    workers = list((getattr(executor, "_processes", None) or {}).values())  # ProcessPoolExecutor's
+    executor.shutdown(wait=False, cancel_futures=True)
+    for worker in workers:
+        worker.terminate()
 
 
 def as_completed(futures):

@@ -172,7 +172,8 @@ _DRIVER = textwrap.dedent(
     from toolphys.evaluate.batch import run_batch
 
     out, calls, n = sys.argv[1], sys.argv[2], int(sys.argv[3])
-    specs = [{"x": x, "calls": calls, "sleep": 0.3} for x in range(n)]
+    sleep = float(sys.argv[4]) if len(sys.argv) > 4 else 0.3
+    specs = [{"x": x, "calls": calls, "sleep": sleep} for x in range(n)]
     report = run_batch(counted_trial, specs, out, executor="local", workers=2, progress=False)
     print(report.ok, report.skipped, report.ran)
     """
@@ -229,6 +230,24 @@ def test_ctrl_c_keeps_every_finished_trial(tmp_path):
     ok, skipped, ran = map(int, rerun.stdout.split())
     assert (ok, skipped, ran) == (n, len(finished), n - len(finished))
     assert all((out / "trials" / name).stat().st_mtime_ns == m for name, m in finished.items())
+
+
+def test_ctrl_c_stops_the_running_trials_and_starts_no_other(tmp_path):
+    # trials of 2 s on 2 workers: when the first two records appear the next two have just begun
+    out, calls, n = tmp_path / "out", tmp_path / "calls", 8
+    job = subprocess.Popen([sys.executable, "-c", _DRIVER, str(out), str(calls), str(n), "2.0"], cwd=REPO,
+                           start_new_session=True, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 60
+    while len(list((out / "trials").glob("*.json"))) < 2 or len(list(calls.glob("*"))) < 4:
+        assert job.poll() is None and time.monotonic() < deadline
+        time.sleep(0.02)
+    started = len(list(calls.glob("*")))
+    os.killpg(job.pid, signal.SIGINT)
+    _, err = job.communicate(timeout=60)
+    assert job.returncode != 0 and "KeyboardInterrupt" in err
+    # the two running trials were stopped unfinished (no record: they run on resume), none queued ran
+    assert len(list(calls.glob("*"))) == started == 4
+    assert sorted(TrialRecord.from_json(p.read_text()).status for p in (out / "trials").glob("*.json")) == ["ok"] * 2
 
 
 def test_a_corrupt_record_is_rerun_with_a_warning(tmp_path):

@@ -58,9 +58,8 @@ def test_candidate_parts_keep_the_persons_parts_and_the_largest():
 
 
 def test_human_strategies_are_ranked_and_the_human_like_one_is_flagged(tmp_path):
-    from toolphys.evaluate.experiments import human_strategies
-
     from toolphys.assets.types import Workspace
+    from toolphys.evaluate.experiments import human_strategies
 
     # a high table 0.5 m ahead, where the face strike is reachable at two rolls (1.5π: the right
     # hand's power grip); the cheapest valid strategy is executed on the coarse walnut

@@ -38,7 +38,7 @@ from pathlib import Path
 import numpy as np
 
 from toolphys.errors import ConfigError, EvaluationError
-from toolphys.parallel import as_completed, make_executor
+from toolphys.parallel import as_completed, make_executor, terminate
 
 __all__ = [
     "TrialRecord",
@@ -399,7 +399,7 @@ def _submit_all(trial, pending, out, executor, workers, address, lost_errors, re
             if record.status == "failed":
                 bar.set_postfix(failed=sum(r.status == "failed" for r in records.values()))
     except BaseException:
-        pool.shutdown(wait=False, cancel_futures=True)
+        terminate(pool)
         raise
     pool.shutdown(wait=True)
     return lost
