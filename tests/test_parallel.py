@@ -22,6 +22,24 @@ def test_backends_give_the_same_results(kind):
         assert sorted(f.result() for f in as_completed(futures)) == [10, 11, 12, 13]
 
 
+def test_leaving_a_local_pool_on_an_exception_stops_its_running_calls():
+    import multiprocessing
+    import os
+    import time
+
+    with pytest.raises(KeyboardInterrupt), make_executor("local", workers=1) as ex:
+        worker = ex.submit(os.getpid).result()
+        running = ex.submit(time.sleep, 600)
+        queued = ex.submit(time.sleep, 600)
+        raise KeyboardInterrupt  # Ctrl-C while the pool is busy
+    for call in (running, queued):  # neither returned: cancelled, unfinished or broken off
+        assert not (call.done() and not call.cancelled() and call.exception() is None)
+    deadline = time.monotonic() + 30
+    while worker in {p.pid for p in multiprocessing.active_children()}:  # joins the terminated worker
+        assert time.monotonic() < deadline, "the worker still runs its 600 s call"
+        time.sleep(0.05)
+
+
 def test_a_failing_call_is_carried_by_its_future():
     with make_executor("serial") as ex:
         future = ex.submit(_fail, 3)

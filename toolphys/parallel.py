@@ -107,10 +107,21 @@ def make_executor(kind: str = "local", *, workers: int | None = None, address: s
         return SerialExecutor()
     if kind == "dask":
         return DaskExecutor(address, workers)
-    return cf.ProcessPoolExecutor(
+    return LocalExecutor(
         max_workers=workers or default_workers(), mp_context=multiprocessing.get_context("spawn"),
         initializer=_ignore_interrupts,
     )
+
+
+class LocalExecutor(cf.ProcessPoolExecutor):
+    """The local process pool; leaving its ``with`` block on an exception (Ctrl-C, a failing
+    caller) stops it with `terminate` instead of waiting for the calls still running."""
+
+    def __exit__(self, exc_type, exc, tb):
+        if exc_type is None:
+            return super().__exit__(exc_type, exc, tb)
+        terminate(self)
+        return False
 
 
 def _ignore_interrupts() -> None:
