@@ -4,10 +4,9 @@
 context manager), and :func:`as_completed` iterates finished futures of any backend:
 
 * ``"local"`` (default): a process pool on this machine, ``workers`` processes (default: the
-  number of cores). Its workers ignore SIGINT, so that Ctrl-C interrupts the calling process alone
-  (a worker killed by the signal would look like a crashed one to
-  `toolphys.evaluate.batch.run_batch`, which restarts the pool); the caller then stops the pool's
-  calls with :func:`terminate`.
+  number of cores). On Ctrl-C the caller stops the pool's calls with :func:`terminate` (its
+  workers get the signal too, and a trial interrupted in one comes back as ``KeyboardInterrupt``:
+  the way the caller learns of it when a native library in it has taken SIGINT over).
 * ``"dask"``: a Dask distributed cluster at ``address`` (``tcp://host:port``) or, when no address
   is given, a ``LocalCluster`` started for the executor's lifetime. Needs the ``cluster`` extra.
 * ``"serial"``: runs each call in this process when it is submitted (debugging, tests).
@@ -22,7 +21,6 @@ from __future__ import annotations
 import concurrent.futures as cf
 import multiprocessing
 import os
-import signal
 
 from toolphys.errors import ConfigError
 
@@ -109,7 +107,6 @@ def make_executor(kind: str = "local", *, workers: int | None = None, address: s
         return DaskExecutor(address, workers)
     return LocalExecutor(
         max_workers=workers or default_workers(), mp_context=multiprocessing.get_context("spawn"),
-        initializer=_ignore_interrupts,
     )
 
 
@@ -123,10 +120,6 @@ class LocalExecutor(cf.ProcessPoolExecutor):
         terminate(self)
         return False
 
-
-def _ignore_interrupts() -> None:
-    """Worker initializer: SIGINT (Ctrl-C sent to the whole process group) is the caller's."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def terminate(executor) -> None:
