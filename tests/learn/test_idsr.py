@@ -61,8 +61,13 @@ def test_prg_json_round_trip_and_drawing(prg, data, tmp_path):
     assert again.nodes == prg.nodes and again.edges == prg.edges and again.log == prg.log
     for name, law in prg.expressions.items():
         assert np.allclose(again.expressions[name].evaluate(data), law.evaluate(data))
+    import matplotlib
+    import matplotlib.pyplot as plt
+
+    backend, figures = matplotlib.get_backend(), plt.get_fignums()
     png = draw_prg(prg, tmp_path / "prg.png")
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert (matplotlib.get_backend(), plt.get_fignums()) == (backend, figures)  # no pyplot state touched
     widths = edge_widths(prg)
     assert all(w == pytest.approx(1 + 9 * e.weight) for e, w in zip(prg.edges, widths.values(), strict=True))
 

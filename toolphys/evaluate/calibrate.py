@@ -198,13 +198,14 @@ def write_material(task, material: dict, *, comment: str = "", target: str | Non
 def plot_calibration(result: CalibrationResult, path) -> Path:
     """PNG: simulated status against the strike speed for every tried material, observed labels
     on top; the legend gives each material's accuracy."""
-    import matplotlib
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from toolphys.figure_file import save_figure
+
 
     statuses = list(dict.fromkeys([*result.observed.values(), *(r["status"] for s in result.simulated for r in s.values())]))
-    fig, ax = plt.subplots(figsize=(8, 4.5))
+    fig = Figure(figsize=(8, 4.5))
+    ax = fig.subplots()
     speeds = result.speeds
     names = list(result.observed)
     ax.scatter([speeds[n] for n in names], [statuses.index(result.observed[n]) + 0.25 for n in names],
@@ -220,8 +221,4 @@ def plot_calibration(result: CalibrationResult, path) -> Path:
     ax.set_title(f"{result.task}: simulated effect by material")
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)

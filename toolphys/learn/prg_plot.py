@@ -24,11 +24,10 @@ def edge_widths(prg: PRG) -> dict[tuple[str, str], float]:
 
 def draw_prg(prg: PRG, path) -> Path:
     """Render ``prg`` as a PNG at ``path``."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     import networkx as nx
+    from matplotlib.figure import Figure
+
+    from toolphys.figure_file import save_figure
 
     graph = nx.DiGraph()
     for name, level in prg.nodes.items():
@@ -42,7 +41,8 @@ def draw_prg(prg: PRG, path) -> Path:
         for i, name in enumerate(rows[level]):
             position[name] = ((i + 1) / (len(rows[level]) + 1), float(y))
     laws = [str(law) for law in prg.expressions.values()]
-    fig, ax = plt.subplots(figsize=(8, 5 + 0.3 * len(laws)))
+    fig = Figure(figsize=(8, 5 + 0.3 * len(laws)))
+    ax = fig.subplots()
     nx.draw_networkx_nodes(graph, position, ax=ax, node_color=[LEVEL_COLOURS[graph.nodes[n]["level"]] for n in graph], node_size=900, alpha=0.85)
     nx.draw_networkx_labels(graph, position, ax=ax, labels={n: n.replace(".", ".\n", 1) for n in graph}, font_size=7)
     edges = list(graph.edges)
@@ -56,8 +56,4 @@ def draw_prg(prg: PRG, path) -> Path:
         ax.spines[side].set_visible(False)
     fig.text(0.02, 0.01, "\n".join(laws), fontsize=8, family="monospace", va="bottom")
     fig.subplots_adjust(bottom=0.08 + 0.05 * len(laws))
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)

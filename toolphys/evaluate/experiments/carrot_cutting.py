@@ -125,15 +125,14 @@ def carrot_cutting(*, speed: float = 1.0, size: ExperimentSize | None = None, ex
 def draw_carrot_cutting(result: CarrotCutting, path) -> Path:
     """Per robot and variant: the best total cost (bars) and the blade / normal angle at contact
     (markers, degrees, right axis) (PNG)."""
-    import matplotlib
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    from toolphys.figure_file import save_figure
 
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+
     table = result.table
-    fig, ax = plt.subplots(figsize=(7.5, 4.0))
+    fig = Figure(figsize=(7.5, 4.0))
+    ax = fig.subplots()
     x = np.arange(table.height)
     colors = {VARIANTS[0]: "#c44e52", VARIANTS[1]: "#55a868", VARIANTS[2]: "#8172b2"}
     totals = np.nan_to_num(table["total"].to_numpy(), nan=0.0)
@@ -148,6 +147,4 @@ def draw_carrot_cutting(result: CarrotCutting, path) -> Path:
     twin.legend(fontsize=7, loc="upper left")
     ax.set_title(f"cutting the carrot at {result.speed:g} m/s")
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)

@@ -99,15 +99,17 @@ def draw_human_placement(result: HumanPlacement, path) -> Path:
     cell labelled ``rank/valid``, grey where none is valid; the arm's own placement outlined.
     Written as a PNG."""
     import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     import numpy as np
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Rectangle
+
+    from toolphys.figure_file import save_figure
 
     t = result.table
     heights, distances = sorted(set(t["height"])), sorted(set(t["distance"]))
     share = np.full((len(heights), len(distances)), np.nan)
-    fig, ax = plt.subplots(figsize=(1.6 * len(distances) + 2.5, 1.1 * len(heights) + 1.8))
+    fig = Figure(figsize=(1.6 * len(distances) + 2.5, 1.1 * len(heights) + 1.8))
+    ax = fig.subplots()
     for row in t.iter_rows(named=True):
         i, j = heights.index(row["height"]), distances.index(row["distance"])
         if row["human_rank"] is not None:
@@ -120,7 +122,7 @@ def draw_human_placement(result: HumanPlacement, path) -> Path:
     image = ax.imshow(np.ma.masked_invalid(share), cmap=cmap, vmin=0.0, vmax=1.0, origin="lower", aspect="auto")
     if result.default[0] in heights and result.default[1] in distances:
         i, j = heights.index(result.default[0]), distances.index(result.default[1])
-        ax.add_patch(plt.Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, edgecolor="red", linewidth=2))
+        ax.add_patch(Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, edgecolor="red", linewidth=2))
     ax.set_xticks(range(len(distances)), [f"{d:.2f}" for d in distances])
     ax.set_yticks(range(len(heights)), [f"{h:.2f}" for h in heights])
     ax.set_xlabel("walnut in front of the pelvis (m)")
@@ -129,8 +131,4 @@ def draw_human_placement(result: HumanPlacement, path) -> Path:
                  "(0 = cheapest; red: the arm's own workspace)", fontsize=9)
     fig.colorbar(image, ax=ax, label="rank / (valid − 1)")
     fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)

@@ -163,16 +163,14 @@ def draw_human_strategies(result: HumanStrategies, path) -> Path:
     """Stacked bars of ``C_qdot`` and ``C_u`` (and ``T``) of the shown strategies, cheapest
     first, the human-like ones outlined in black, each labelled with its effect when it was
     executed; written as a PNG."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     import numpy as np
+    from matplotlib.figure import Figure
+
+    from toolphys.figure_file import save_figure
 
     shown = result.shown
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig, ax = plt.subplots(figsize=(max(6.0, 0.7 * max(shown.height, 1) + 2), 4.0))
+    fig = Figure(figsize=(max(6.0, 0.7 * max(shown.height, 1) + 2), 4.0))
+    ax = fig.subplots()
     x = np.arange(shown.height)
     effects = shown["effect"] if "effect" in shown.columns else [None] * shown.height
     labels = [f"{i + 1}\n{a}→{f}\n{r:.2f}" + (f"\n{e}" if e else "") for i, (a, f, r, e) in
@@ -191,6 +189,4 @@ def draw_human_strategies(result: HumanStrategies, path) -> Path:
     ax.set_title(f"{result.robot} + {result.tool}: cheapest strategies\n(black outline: human-like; {rank})", fontsize=10)
     ax.legend()
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)

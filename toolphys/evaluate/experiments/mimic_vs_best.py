@@ -103,16 +103,14 @@ def mimic_vs_best(*, tool: str = "hammer", goals: dict | None = None, size: Expe
 
 def draw_mimic_vs_best(result: MimicVsBest, path) -> Path:
     """Grouped stacked bars (``C_qdot``, ``C_u``, ``T``) of mimic and best per robot (PNG)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     import numpy as np
+    from matplotlib.figure import Figure
 
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    from toolphys.figure_file import save_figure
+
     table = result.table
-    fig, ax = plt.subplots(figsize=(6.5, 4.0))
+    fig = Figure(figsize=(6.5, 4.0))
+    ax = fig.subplots()
     labels, x = [], []
     for i, row in enumerate(table.iter_rows(named=True)):
         x.append(i + (i // 2) * 0.6)
@@ -129,6 +127,4 @@ def draw_mimic_vs_best(result: MimicVsBest, path) -> Path:
     ax.set_title(f"mimicking '{result.demo}' vs the best strategy found")
     ax.legend()
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)

@@ -241,16 +241,14 @@ def success_rates(*, out, goals: dict | None = None, size: ExperimentSize | None
 def draw_success_rates(result: SuccessRates, path) -> Path:
     """Success rate per robot and planner with its Wilson 95 % interval; the paper's rates as
     black diamonds (PNG)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     import numpy as np
+    from matplotlib.figure import Figure
 
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    from toolphys.figure_file import save_figure
+
     table = result.table
-    fig, ax = plt.subplots(figsize=(7.0, 4.0))
+    fig = Figure(figsize=(7.0, 4.0))
+    ax = fig.subplots()
     robots = table["robot"].to_list()
     x = np.arange(table.height) + 0.8 * np.array([sorted(set(robots), key=robots.index).index(r) for r in robots])
     rate = table["rate"].to_numpy()
@@ -265,6 +263,4 @@ def draw_success_rates(result: SuccessRates, path) -> Path:
     ax.set_title(f"Table I: {int(table['trials'].max())} trials per robot and planner (95 % Wilson)")
     ax.legend()
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)

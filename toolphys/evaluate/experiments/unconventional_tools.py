@@ -92,16 +92,14 @@ def unconventional_tools(*, goals: dict | None = None, size: ExperimentSize | No
 def draw_unconventional_tools(result: UnconventionalTools, path, reference: str = "hammer") -> Path:
     """One horizontal bar chart per robot: best total cost per object, cheapest on top, the
     reference tool (the hammer) in black, invalid objects hatched at zero (PNG)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     import polars as pl
+    from matplotlib.figure import Figure
 
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+    from toolphys.figure_file import save_figure
+
     robots = result.table["robot"].unique(maintain_order=True).to_list()
-    fig, axes = plt.subplots(1, len(robots), figsize=(5.0 * len(robots), 4.5), squeeze=False)
+    fig = Figure(figsize=(5.0 * len(robots), 4.5))
+    axes = fig.subplots(1, len(robots), squeeze=False)
     for ax, robot in zip(axes[0], robots, strict=True):
         rows = result.table.filter(pl.col("robot") == robot).sort("rank", descending=True)
         totals = [t if s == "ok" else 0.0 for t, s in zip(rows["total"], rows["status"], strict=True)]
@@ -113,6 +111,4 @@ def draw_unconventional_tools(result: UnconventionalTools, path, reference: str 
         ax.set_xlabel("best total cost")
         ax.set_title(f"{robot}: best strategy per object")
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
