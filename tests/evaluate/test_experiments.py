@@ -85,6 +85,26 @@ def test_human_strategies_are_ranked_and_the_human_like_one_is_flagged(tmp_path)
         ExperimentSize(verified=-1)
 
 
+def test_the_persons_strategy_is_among_the_cheapest_that_crack_the_walnut():
+    """Fig. 4's claim at the paper's 40 knots, every part and grasp roll, executed on the coarse
+    walnut: the quickest way to 2.5 m/s, pounding with the butt, knocks the walnut aside, and the
+    person's face strike is among the cheapest strategies that crack it."""
+    from toolphys.evaluate.experiments import CHEAPEST_FEW, human_strategies
+    from toolphys.parallel import make_executor
+
+    size = dataclasses.replace(ExperimentSize.quick(), max_parts=None, verified=12)
+    with make_executor("local", workers=2) as pool:
+        r = human_strategies(size=size, executor=pool)
+    hammer = load_tool("hammer")
+    valid = r.table.filter(pl.col("status") == "ok")
+    assert valid.height >= 50 and r.verified == 12 and r.human_rank < r.verified
+    cheapest = valid.row(0, named=True)
+    butt = next(p.name for p in hammer.parts if p.normal[0] < -0.9)  # the handle's end, facing −x
+    assert (cheapest["functional"], cheapest["human_like"], cheapest["produces_effect"]) == (butt, False, False)
+    assert r.among_the_cheapest and r.effective_rank < CHEAPEST_FEW <= r.effective
+    assert 0.0 <= r.effective_excess < 0.1
+
+
 def test_a_person_holds_a_tool_by_its_handle_or_else_by_its_grasp_part():
     from toolphys.evaluate.experiments import persons_grasps
 

@@ -62,13 +62,17 @@ def _figure(figures: dict, key: str) -> list[str]:
 
 
 def _human(r) -> list[str]:
+    from toolphys.evaluate.experiments.human_strategies import CHEAPEST_FEW
+
     rank = "no human-like strategy is valid" if r.human_rank is None else \
         f"the cheapest human-like strategy ranks {r.human_rank + 1} of {r.valid} valid"
     cols = ["rank", "affordance", "functional", "grasp_roll", "C_qdot", "C_u", "T", "total", "human_like"]
     lines = [f"{r.robot} + {r.tool}, {r.table.height} strategies planned, {r.valid} valid; {rank}."]
     if r.verified:
         among = "none of them is human-like" if r.effective_rank is None else \
-            f"among those the cheapest human-like strategy ranks {r.effective_rank + 1}"
+            (f"among those the cheapest human-like strategy ranks {r.effective_rank + 1}, "
+             f"{100 * r.effective_excess:.1f} % above the cheapest of them; among the {CHEAPEST_FEW} cheapest that do: "
+             f"{_cell(r.among_the_cheapest)}")
         lines.append(f"Executed in the simulator, {r.effective} of the {r.verified} cheapest valid strategies produce "
                      f"the effect; {among}.")
         cols.append("effect")

@@ -26,6 +26,7 @@ from toolphys.evaluate.experiments.human_placement import (
     human_placement,
 )
 from toolphys.evaluate.experiments.human_strategies import (
+    CHEAPEST_FEW,
     HumanStrategies,
     draw_human_strategies,
     human_strategies,
@@ -57,6 +58,7 @@ __all__ = [
     "human_strategies",
     "draw_human_strategies",
     "persons_grasps",
+    "CHEAPEST_FEW",
     "HumanPlacement",
     "human_placement",
     "draw_human_placement",

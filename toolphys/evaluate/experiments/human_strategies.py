@@ -13,6 +13,15 @@ learned from face strikes and says nothing of the striking part's shape; whether
 produces the effect is the simulator's to say. The ``verified`` cheapest valid strategies are
 therefore executed on the task (`toolphys.evaluate.execute`, the size's walnut and steps), and
 the person's strategy is also ranked among those that crack the walnut (``effective_rank``).
+
+The paper's claim, that the person's strategy is among the cheapest, is read on those: the
+person's is among the `CHEAPEST_FEW` cheapest strategies that produce the effect
+(`HumanStrategies.among_the_cheapest`). By planned cost alone it is not: with the walnut below
+the resting hand, pounding it with the hammer's butt (the handle's end, the hammer held by its neck
+or head) is the quickest way to 2.5 m/s at the contact point. Executed, those pushes along the
+handle's axis knock the walnut aside instead of cracking it (for the cheapest, at 40 knots on the
+1229-vertex walnut: a contact impulse of 0.5 N s against 10 N s for the person's face strike, the
+walnut leaving at 0.6 m/s); the goal, a velocity of the striking part, cannot tell them apart.
 """
 
 from __future__ import annotations
@@ -22,7 +31,12 @@ from pathlib import Path
 
 from toolphys.evaluate.experiments.settings import ExperimentSize, candidate_parts, strike_goal
 
-__all__ = ["HumanStrategies", "human_strategies", "draw_human_strategies", "persons_grasps", "effect_of"]
+__all__ = ["HumanStrategies", "human_strategies", "draw_human_strategies", "persons_grasps", "effect_of",
+           "CHEAPEST_FEW"]
+
+#: the person's strategy is "among the cheapest" when it is one of this many cheapest strategies
+#: that produce the effect (the paper's Fig. 4 shows ten strategies, the person's the cheapest)
+CHEAPEST_FEW = 3
 
 
 def persons_grasps(tool) -> tuple[str, ...]:
@@ -70,6 +84,25 @@ class HumanStrategies:
     @property
     def human_is_cheapest(self) -> bool:
         return self.human_rank == 0
+
+    @property
+    def effective_excess(self) -> float | None:
+        """How much dearer the person's strategy is than the cheapest one producing the effect,
+        ``total_person / total_cheapest − 1`` (0 when it is the cheapest; None without an
+        ``effective_rank``)."""
+        import polars as pl
+
+        if self.effective_rank is None:
+            return None
+        effective = self.table.filter(pl.col("produces_effect").fill_null(False))
+        person = effective.filter(pl.col("human_like"))["total"][0]
+        return float(person / effective["total"][0] - 1.0)
+
+    @property
+    def among_the_cheapest(self) -> bool:
+        """Whether the person's strategy is among the `CHEAPEST_FEW` cheapest that produce the
+        effect (False when none was executed)."""
+        return self.effective_rank is not None and self.effective_rank < CHEAPEST_FEW
 
     @property
     def valid(self) -> int:
@@ -162,9 +195,11 @@ def _verify(table, cheapest, strategies, task, jobs, executor):
 def draw_human_strategies(result: HumanStrategies, path) -> Path:
     """Stacked bars of ``C_qdot`` and ``C_u`` (and ``T``) of the shown strategies, cheapest
     first, the human-like ones outlined in black, each labelled with its effect when it was
-    executed; written as a PNG."""
+    executed and faded when that is not the task's success effect; written as a PNG."""
     import numpy as np
+    from matplotlib.colors import to_rgba
     from matplotlib.figure import Figure
+    from matplotlib.patches import Patch
 
     from toolphys.figure_file import save_figure
 
@@ -177,16 +212,21 @@ def draw_human_strategies(result: HumanStrategies, path) -> Path:
               enumerate(zip(shown["affordance"], shown["functional"], shown["grasp_roll"], effects, strict=True))]
     c_qdot, c_u, T = (shown[c].to_numpy() for c in ("C_qdot", "C_u", "T"))
     edges = ["black" if h else "none" for h in shown["human_like"]]
-    ax.bar(x, c_qdot, color="#4c72b0", edgecolor=edges, linewidth=2, label="C_q̇")
-    ax.bar(x, c_u, bottom=c_qdot, color="#dd8452", edgecolor=edges, linewidth=2, label="C_u")
-    ax.bar(x, T, bottom=c_qdot + c_u, color="#bbbbbb", edgecolor=edges, linewidth=2, label="T (s)")
+    failed = (shown["produces_effect"].to_list() if "produces_effect" in shown.columns else [None] * shown.height)
+    stack = ((c_qdot, 0.0, "#4c72b0", "C_q̇"), (c_u, c_qdot, "#dd8452", "C_u"), (T, c_qdot + c_u, "#bbbbbb", "T (s)"))
+    for values, bottom, colour, _ in stack:
+        colours = [to_rgba(colour, 0.3 if ok is False else 1.0) for ok in failed]
+        ax.bar(x, values, bottom=bottom, color=colours, edgecolor=edges, linewidth=2)
     ax.set_xticks(x, labels, fontsize=7)
     ax.set_ylabel("cost (dimensionless)")
     rank = "none valid" if result.human_rank is None else f"human-like rank {result.human_rank + 1}"
     if result.verified:
-        rank += (f"; {result.effective_rank + 1} of the {result.effective} that produce the effect"
+        rank += (f"; {result.effective_rank + 1} of the {result.effective} that produce the effect, "
+                 f"+{100 * result.effective_excess:.1f} %"
                  if result.effective_rank is not None else f"; none of the {result.effective} that produce the effect")
-    ax.set_title(f"{result.robot} + {result.tool}: cheapest strategies\n(black outline: human-like; {rank})", fontsize=10)
-    ax.legend()
+    faded = "; faded: executed, no effect" if result.verified else ""
+    ax.set_title(f"{result.robot} + {result.tool}: cheapest strategies\n(black outline: human-like{faded}; {rank})",
+                 fontsize=10)
+    ax.legend(handles=[Patch(color=colour, label=label) for _, _, colour, label in stack])
     fig.tight_layout()
     return save_figure(fig, path)
