@@ -19,9 +19,10 @@ person's is among the `CHEAPEST_FEW` cheapest strategies that produce the effect
 (`HumanStrategies.among_the_cheapest`). By planned cost alone it is not: with the walnut below
 the resting hand, pounding it with the hammer's butt (the handle's end, the hammer held by its neck
 or head) is the quickest way to 2.5 m/s at the contact point. Executed, those pushes along the
-handle's axis knock the walnut aside instead of cracking it (for the cheapest, at 40 knots on the
-1229-vertex walnut: a contact impulse of 0.5 N s against 10 N s for the person's face strike, the
-walnut leaving at 0.6 m/s); the goal, a velocity of the striking part, cannot tell them apart.
+handle's axis knock the walnut aside instead of cracking it (for the cheapest, p4 → p1 at 40 knots
+on the 1229-vertex walnut: a contact impulse of 0.58 N s against 10 N s for the person's face
+strike, and the walnut slides 11 cm away within the 0.2 s simulated, where the face strike moves it
+3 mm); the goal, a velocity of the striking part, cannot tell them apart.
 """
 
 from __future__ import annotations
