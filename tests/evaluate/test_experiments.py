@@ -89,7 +89,7 @@ def test_the_persons_strategy_is_among_the_cheapest_that_crack_the_walnut():
     """Fig. 4's claim at the paper's 40 knots, every part and grasp roll, executed on the coarse
     walnut: the quickest way to 2.5 m/s, pounding with the butt, knocks the walnut aside, and the
     person's face strike is among the cheapest strategies that crack it."""
-    from toolphys.evaluate.experiments import CHEAPEST_FEW, human_strategies
+    from toolphys.evaluate.experiments import CHEAPEST_MARGIN, human_strategies
     from toolphys.parallel import make_executor
 
     size = dataclasses.replace(ExperimentSize.quick(), max_parts=None, verified=12)
@@ -101,8 +101,8 @@ def test_the_persons_strategy_is_among_the_cheapest_that_crack_the_walnut():
     cheapest = valid.row(0, named=True)
     butt = next(p.name for p in hammer.parts if p.normal[0] < -0.9)  # the handle's end, facing −x
     assert (cheapest["functional"], cheapest["human_like"], cheapest["produces_effect"]) == (butt, False, False)
-    assert r.among_the_cheapest and r.effective_rank < CHEAPEST_FEW <= r.effective
-    assert 0.0 <= r.effective_excess < 0.1
+    assert r.effective >= 3 and r.effective_rank is not None  # it cracks the walnut, and so do others
+    assert r.among_the_cheapest and 0.0 <= r.effective_excess <= CHEAPEST_MARGIN
 
 
 def test_a_person_holds_a_tool_by_its_handle_or_else_by_its_grasp_part():

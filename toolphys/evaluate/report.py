@@ -62,7 +62,7 @@ def _figure(figures: dict, key: str) -> list[str]:
 
 
 def _human(r) -> list[str]:
-    from toolphys.evaluate.experiments.human_strategies import CHEAPEST_FEW
+    from toolphys.evaluate.experiments.human_strategies import CHEAPEST_MARGIN
 
     rank = "no human-like strategy is valid" if r.human_rank is None else \
         f"the cheapest human-like strategy ranks {r.human_rank + 1} of {r.valid} valid"
@@ -71,8 +71,9 @@ def _human(r) -> list[str]:
     if r.verified:
         among = "none of them is human-like" if r.effective_rank is None else \
             (f"among those the cheapest human-like strategy ranks {r.effective_rank + 1}, "
-             f"{100 * r.effective_excess:.1f} % above the cheapest of them; among the {CHEAPEST_FEW} cheapest that do: "
-             f"{_cell(r.among_the_cheapest)}")
+             f"{100 * r.effective_excess:.1f} % above the cheapest of them, "
+             f"{'within' if r.among_the_cheapest else 'beyond'} the {100 * CHEAPEST_MARGIN:.0f} % that counts as "
+             "among the cheapest")
         lines.append(f"Executed in the simulator, {r.effective} of the {r.verified} cheapest valid strategies produce "
                      f"the effect; {among}.")
         cols.append("effect")

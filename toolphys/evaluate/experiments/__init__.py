@@ -26,7 +26,7 @@ from toolphys.evaluate.experiments.human_placement import (
     human_placement,
 )
 from toolphys.evaluate.experiments.human_strategies import (
-    CHEAPEST_FEW,
+    CHEAPEST_MARGIN,
     HumanStrategies,
     draw_human_strategies,
     human_strategies,
@@ -58,7 +58,7 @@ __all__ = [
     "human_strategies",
     "draw_human_strategies",
     "persons_grasps",
-    "CHEAPEST_FEW",
+    "CHEAPEST_MARGIN",
     "HumanPlacement",
     "human_placement",
     "draw_human_placement",

@@ -34,7 +34,8 @@ class HumanPlacement:
     table : polars DataFrame, one row per placement: ``height``, ``distance`` (m), ``valid``
         (strategies), ``human_rank`` (0 = cheapest, null when no human-like strategy is valid),
         ``effective_rank`` (among the executed strategies that produce the effect, null when
-        none is executed or human-like), ``human`` (its parts, ``"p2_back→p6"``),
+        none is executed or human-like) and ``effective_excess`` (its cost over the cheapest of
+        those, as `HumanStrategies.effective_excess`), ``human`` (its parts, ``"p2_back→p6"``),
         ``human_total``, ``best`` and ``best_total``
         (the cheapest strategy's parts and cost, null when none is valid).
     default : ``(height, distance)`` of the robot's own workspace.  robot, tool : names.
@@ -79,7 +80,7 @@ def human_placement(*, heights=DEFAULT_HEIGHTS, distances=DEFAULT_DISTANCES, too
         human = valid.filter(pl.col("human_like")).head(1)
         rows.append({
             "height": h, "distance": d, "valid": valid.height, "human_rank": r.human_rank,
-            "effective_rank": r.effective_rank,
+            "effective_rank": r.effective_rank, "effective_excess": r.effective_excess,
             "human": f"{human['affordance'][0]}→{human['functional'][0]}" if human.height else None,
             "human_total": float(human["total"][0]) if human.height else None,
             "best": f"{valid['affordance'][0]}→{valid['functional'][0]}" if valid.height else None,
@@ -88,7 +89,7 @@ def human_placement(*, heights=DEFAULT_HEIGHTS, distances=DEFAULT_DISTANCES, too
         if progress is not None:
             progress(i + 1, len(cells))
     schema = {"height": pl.Float64, "distance": pl.Float64, "valid": pl.Int64, "human_rank": pl.Int64,
-              "effective_rank": pl.Int64,
+              "effective_rank": pl.Int64, "effective_excess": pl.Float64,
               "human": pl.String, "human_total": pl.Float64, "best": pl.String, "best_total": pl.Float64}
     return HumanPlacement(table=pl.DataFrame(rows, schema=schema),
                           default=(float(own.table_height), float(own.target_position[0])), robot=robot, tool=tool)
