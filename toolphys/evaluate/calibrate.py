@@ -202,7 +202,6 @@ def plot_calibration(result: CalibrationResult, path) -> Path:
 
     from toolphys.figure_file import save_figure
 
-
     statuses = list(dict.fromkeys([*result.observed.values(), *(r["status"] for s in result.simulated for r in s.values())]))
     fig = Figure(figsize=(8, 4.5))
     ax = fig.subplots()

@@ -129,7 +129,6 @@ def draw_carrot_cutting(result: CarrotCutting, path) -> Path:
 
     from toolphys.figure_file import save_figure
 
-
     table = result.table
     fig = Figure(figsize=(7.5, 4.0))
     ax = fig.subplots()

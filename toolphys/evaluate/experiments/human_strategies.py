@@ -18,11 +18,13 @@ The paper's claim, that the person's strategy is among the cheapest, is read on 
 person's costs at most `CHEAPEST_MARGIN` (10 %) more than the cheapest strategy that produces the
 effect (`HumanStrategies.among_the_cheapest`). A margin rather than a rank: the strategies around
 the person's cost within a few per cent of each other, and which of them crack the walnut changes
-with the mesh and the knots (a head-top pound cracks the coarse walnut, not the fine one), so the
-person's rank among them moves between 2nd and 4th while its excess stays under 7 %. By planned
-cost alone it is not among the cheapest: with the walnut below
-the resting hand, pounding it with the hammer's butt (the handle's end, the hammer held by its neck
-or head) is the quickest way to 2.5 m/s at the contact point. Executed, those pushes along the
+with the mesh and the knots (a head-top pound cracks the coarse walnut, not the fine one). Over
+the coarse walnut at 30 and 40 knots and the 1229-vertex one at 40, the person's rank among them
+was 4th, 2nd and 3rd, its excess 3.8, 6.7 and 0.6 %.
+
+By planned cost alone it is not among the cheapest: with the walnut below the resting hand,
+pounding it with the hammer's butt (the handle's end, the hammer held by its neck or head) is the
+quickest way to 2.5 m/s at the contact point. Executed, those pushes along the
 handle's axis knock the walnut aside instead of cracking it (for the cheapest, p4 → p1 at 40 knots
 on the 1229-vertex walnut: a contact impulse of 0.58 N s against 10 N s for the person's face
 strike, and the walnut slides 11 cm away within the 0.2 s simulated, where the face strike moves it
