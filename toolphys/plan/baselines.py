@@ -19,6 +19,7 @@ import numpy as np
 from toolphys.errors import PlanningError
 from toolphys.plan.chain import functional_values
 from toolphys.plan.ik import IPOPT_QUIET
+from toolphys.plan.interrupt import solve_interruptibly
 from toolphys.plan.solve import Planner, limit_violations
 from toolphys.plan.strategy import Strategy
 from toolphys.plan.vkc import build_vkc
@@ -98,7 +99,8 @@ class _PoseIK:
 
     def solve(self, T_tool, pose, q_prev):
         target = np.concatenate([pose[:3, :3].reshape(-1, order="F"), pose[:3, 3]])
-        sol = self.solver(x0=q_prev, p=np.r_[T_tool, target, q_prev], lbx=self.lbx, ubx=self.ubx)
+        sol = solve_interruptibly(self.solver, x0=q_prev, p=np.r_[T_tool, target, q_prev], lbx=self.lbx,
+                                  ubx=self.ubx)
         return np.array(sol["x"]).ravel()
 
 

@@ -36,6 +36,7 @@ import casadi as ca
 import numpy as np
 
 from toolphys.errors import PlanningError
+from toolphys.plan.interrupt import solve_interruptibly
 
 __all__ = ["GoalIK", "IKResult", "goal_velocity", "normal_plane", "IPOPT_QUIET"]
 
@@ -150,8 +151,8 @@ class GoalIK:
             n_seed = np.array(self._normal(q_seed, functional)).ravel()
             phi = float(np.arctan2(n_seed @ e2, n_seed @ e1))
             phi_lo, phi_hi = (phi, phi) if abs(sin_d) < 1e-12 else (-4 * np.pi, 4 * np.pi)
-            sol = self.solver(x0=np.r_[q_seed, phi], p=p, lbx=np.r_[self.lbx, phi_lo], ubx=np.r_[self.ubx, phi_hi],
-                              lbg=self.lbg, ubg=self.ubg)
+            sol = solve_interruptibly(self.solver, x0=np.r_[q_seed, phi], p=p, lbx=np.r_[self.lbx, phi_lo],
+                                      ubx=np.r_[self.ubx, phi_hi], lbg=self.lbg, ubg=self.ubg)
             q = np.array(sol["x"]).ravel()[:-1]
             p_f, n_f = (np.array(x).ravel() for x in self.chain.functional_pose(q, functional))
             pos_err = float(np.linalg.norm(p_f - goal.contact_point))

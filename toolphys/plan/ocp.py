@@ -49,6 +49,7 @@ import numpy as np
 
 from toolphys.errors import PlanningError
 from toolphys.plan.ik import IPOPT_QUIET, normal_plane
+from toolphys.plan.interrupt import solve_interruptibly
 
 __all__ = ["OCP", "OCPResult", "TRANSCRIPTIONS", "GOAL_MODES"]
 
@@ -289,7 +290,8 @@ class OCP:
         x0[-1], phi_range = self._azimuth(x0, functional, goal)
         lbx, ubx = self.bounds(q_start, phi_range)
         start = time.perf_counter()
-        sol = self.solver(x0=np.clip(x0, lbx, ubx), p=p, lbx=lbx, ubx=ubx, lbg=self.lbg, ubg=self.ubg)
+        sol = solve_interruptibly(self.solver, x0=np.clip(x0, lbx, ubx), p=p, lbx=lbx, ubx=ubx, lbg=self.lbg,
+                                  ubg=self.ubg)
         elapsed = time.perf_counter() - start
         stats = self.solver.stats()
         x = np.array(sol["x"]).ravel()
