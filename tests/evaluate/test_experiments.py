@@ -132,6 +132,8 @@ def test_human_placement_ranks_the_person_where_fig4_does_and_finds_nothing_out_
     assert _is_png(draw_human_placement(r, tmp_path / "placement.png"))
     with pytest.raises(ConfigError, match=r"distances must be one or more positive lengths \(m\), got \[\]"):
         human_placement(distances=())
+    with pytest.raises(ConfigError, match="verified must be at least 0 strategies, got -1"):
+        human_placement(heights=(0.80,), distances=(0.40,), size=size, verified=-1)
 
 
 @pytest.fixture(scope="module")

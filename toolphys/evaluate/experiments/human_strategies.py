@@ -36,6 +36,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+from toolphys.errors import ConfigError
 from toolphys.evaluate.experiments.settings import ExperimentSize, candidate_parts, strike_goal
 
 __all__ = ["HumanStrategies", "human_strategies", "draw_human_strategies", "persons_grasps", "effect_of",
@@ -155,6 +156,9 @@ def human_strategies(*, tool: str = "hammer", robot: str = "human_arm", goal=Non
     from toolphys.plan import search
 
     size = size or ExperimentSize.full()
+    verified = size.verified if verified is None else int(verified)
+    if verified < 0:
+        raise ConfigError(f"human_strategies: verified must be at least 0 strategies, got {verified}")
     arm, hammer = load_robot(robot), load_tool(tool)
     if workspace is not None:
         arm = dataclasses.replace(arm, workspace=workspace)
@@ -169,7 +173,6 @@ def human_strategies(*, tool: str = "hammer", robot: str = "human_arm", goal=Non
     valid = table.filter(pl.col("status") == "ok").with_row_index("valid_rank")
     human = valid.filter(pl.col("human_like"))
     human_rank = int(human["valid_rank"][0]) if human.height else None
-    verified = size.verified if verified is None else int(verified)
     table, effective_rank, verified = _verify(table, valid.head(verified), result.strategies, task,
                                               (size.steps, size.target, seed, arm.workspace), executor)
     shown = table.filter(pl.col("status") == "ok").head(n)

@@ -24,6 +24,10 @@ def configure(parser):
     parser.add_argument("--distances", type=float, nargs="+", default=list(DEFAULT_DISTANCES),
                         help="walnut distances in front of the pelvis (m); the human arm's own is 0.40")
     parser.add_argument("--quick", action="store_true", help="Fig. 4 at the quick size (three parts of the hammer)")
+    parser.add_argument("--verified", type=int, default=0,
+                        help="execute this many of the cheapest strategies at each placement on the size's walnut, "
+                             "so the table gives the person's rank and cost excess among those that crack it "
+                             "(default 0: the ranking by planned cost only)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--executor", choices=EXECUTORS, default="local", help="where the strategies are solved")
     parser.add_argument("--workers", type=int, default=None, help="worker processes (default: the cores)")
@@ -50,7 +54,7 @@ def run(args) -> int:
     started = time.perf_counter()
     with make_executor(args.executor, workers=args.workers, address=args.address) as executor:
         result = human_placement(heights=args.heights, distances=args.distances, size=size, executor=executor,
-                                 seed=args.seed, progress=progress)
+                                 seed=args.seed, verified=args.verified, progress=progress)
     bar.close()
     result.table.write_csv(out / "placement.csv")
     figure = draw_human_placement(result, out / "placement.png")
