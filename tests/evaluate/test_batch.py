@@ -117,8 +117,13 @@ def test_an_interrupt_wrapped_by_compiled_code_is_not_a_failed_trial(tmp_path):
     with pytest.raises(KeyboardInterrupt):
         run_trial(wrapped_interrupt_trial, spec, tmp_path)
     assert not record_path(tmp_path, trial_key(spec)).exists()  # not finished: it runs again on resume
-    failed = run_trial(failing_trial, {"x": 3}, tmp_path)  # a failure proper is still recorded
-    assert failed.status == "failed" and record_path(tmp_path, failed.key).exists()
+    # the batch is marked interrupted: a trial a worker had already queued does not start
+    calls = tmp_path / "calls"
+    with pytest.raises(KeyboardInterrupt, match="not started: the batch in .* was interrupted"):
+        run_trial(counted_trial, {"x": 2, "calls": str(calls)}, tmp_path)
+    assert not calls.exists()
+    failed = run_trial(failing_trial, {"x": 3}, tmp_path / "other")  # a failure proper is still recorded
+    assert failed.status == "failed" and record_path(tmp_path / "other", failed.key).exists()
 
 
 def test_failed_trials_are_retried_only_when_asked(tmp_path):

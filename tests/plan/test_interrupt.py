@@ -14,6 +14,15 @@ from toolphys.plan.interrupt import solve_interruptibly
 QUIET = {"ipopt.print_level": 0, "print_time": 0, "ipopt.sb": "yes"}
 
 
+@pytest.fixture(autouse=True)
+def python_sigint_handler():
+    """Python's own SIGINT handler for the test: a process started in the background (CI) may
+    inherit SIGINT ignored, in which case Python installs none."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, previous)
+
+
 def _rosenbrock_solver(n: int, max_iter: int):
     """IPOPT on the n-dimensional chained Rosenbrock function (seconds at n = 3000, 3000 iterations)."""
     x = ca.SX.sym("x", n)

@@ -54,6 +54,10 @@ __all__ = [
 
 #: sub-folder of a batch's output folder holding one ``KEY.json`` record per trial
 TRIALS_DIR = "trials"
+#: left in a batch's folder by the first trial that is interrupted: the trials its workers had
+#: already taken from the queue then stop before they start, instead of running until the pool is
+#: terminated (a fresh `run_batch` into the folder removes it)
+INTERRUPTED_MARK = ".interrupted"
 
 STATUSES = ("ok", "failed")
 
@@ -217,20 +221,29 @@ def run_trial(trial: Callable[[dict], object], spec: dict, out: Path) -> TrialRe
     Any ``Exception`` from the trial is caught and recorded as ``failed`` with its traceback;
     ``KeyboardInterrupt`` and ``SystemExit`` pass through and leave no record (not finished),
     also when a library wraps them in another exception (numba's compiled functions turn a Ctrl-C
-    into ``SystemError: … returned a result with an exception set``).
+    into ``SystemError: … returned a result with an exception set``); the first one leaves
+    `INTERRUPTED_MARK` in ``out``, and a trial called while it is there raises
+    ``KeyboardInterrupt`` before it starts.
     A result that is not JSON serialisable is a failure of the trial too.
     """
     key = trial_key(spec)
     name = _function_name(trial)
+    mark = Path(out) / INTERRUPTED_MARK
+    if mark.exists():
+        raise KeyboardInterrupt(f"not started: the batch in {out} was interrupted")
     start = time.perf_counter()
     try:
         result = trial(spec)
         record = TrialRecord(key, dict(spec), "ok", result=result, trial=name,
                              wall_time=time.perf_counter() - start)
         text = record.to_json()
+    except (KeyboardInterrupt, SystemExit):
+        mark.touch()
+        raise
     except Exception as exc:  # noqa: BLE001 - a failing trial is data, not a crash of the batch
         stop = _interruption(exc)
         if stop is not None:
+            mark.touch()
             raise stop from exc
         record = TrialRecord(
             key, dict(spec), "failed", error=f"{type(exc).__name__}: {exc}",
@@ -338,6 +351,7 @@ def run_batch(
     (out / TRIALS_DIR).mkdir(parents=True, exist_ok=True)
     for stale in (out / TRIALS_DIR).glob(".*.tmp"):
         stale.unlink(missing_ok=True)
+    (out / INTERRUPTED_MARK).unlink(missing_ok=True)
     start = time.perf_counter()
 
     records: dict[str, TrialRecord] = {}
