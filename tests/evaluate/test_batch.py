@@ -185,6 +185,12 @@ _DRIVER = textwrap.dedent(
 )
 
 
+def _sigint_default():
+    """In the driver, before it starts: SIGINT at its default, so Python installs its handler (a
+    test run started in the background inherits SIGINT ignored)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def test_sigkill_in_the_middle_then_rerun_completes_without_recomputing(tmp_path):
     out, calls, n = tmp_path / "out", tmp_path / "calls", 12
     command = [sys.executable, "-c", _DRIVER, str(out), str(calls), str(n)]
@@ -219,7 +225,8 @@ def test_sigkill_in_the_middle_then_rerun_completes_without_recomputing(tmp_path
 def test_ctrl_c_keeps_every_finished_trial(tmp_path):
     out, calls, n = tmp_path / "out", tmp_path / "calls", 12
     command = [sys.executable, "-c", _DRIVER, str(out), str(calls), str(n)]
-    job = subprocess.Popen(command, cwd=REPO, start_new_session=True, stderr=subprocess.PIPE, text=True)
+    job = subprocess.Popen(command, cwd=REPO, start_new_session=True, stderr=subprocess.PIPE, text=True,
+                           preexec_fn=_sigint_default)
     deadline = time.monotonic() + 60
     while len(list((out / "trials").glob("*.json"))) < 2:
         assert job.poll() is None and time.monotonic() < deadline
@@ -241,7 +248,7 @@ def test_ctrl_c_stops_the_running_trials_and_starts_no_other(tmp_path):
     # trials of 2 s on 2 workers: when the first two records appear the next two have just begun
     out, calls, n = tmp_path / "out", tmp_path / "calls", 8
     job = subprocess.Popen([sys.executable, "-c", _DRIVER, str(out), str(calls), str(n), "2.0"], cwd=REPO,
-                           start_new_session=True, stderr=subprocess.PIPE, text=True)
+                           start_new_session=True, stderr=subprocess.PIPE, text=True, preexec_fn=_sigint_default)
     deadline = time.monotonic() + 60
     while len(list((out / "trials").glob("*.json"))) < 2 or len(list(calls.glob("*"))) < 4:
         assert job.poll() is None and time.monotonic() < deadline
