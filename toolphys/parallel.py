@@ -4,9 +4,8 @@
 context manager), and :func:`as_completed` iterates finished futures of any backend:
 
 * ``"local"`` (default): a process pool on this machine, ``workers`` processes (default: the
-  number of cores). On Ctrl-C the caller stops the pool's calls with :func:`terminate` (its
-  workers get the signal too, and a trial interrupted in one comes back as ``KeyboardInterrupt``:
-  the way the caller learns of it when a native library in it has taken SIGINT over).
+  number of cores). On Ctrl-C the caller stops the pool's calls with :func:`terminate`; its
+  workers get the signal too, and a call interrupted in one comes back as ``KeyboardInterrupt``.
 * ``"dask"``: a Dask distributed cluster at ``address`` (``tcp://host:port``) or, when no address
   is given, a ``LocalCluster`` started for the executor's lifetime. Needs the ``cluster`` extra.
 * ``"serial"``: runs each call in this process when it is submitted (debugging, tests).
@@ -119,7 +118,6 @@ class LocalExecutor(cf.ProcessPoolExecutor):
             return super().__exit__(exc_type, exc, tb)
         terminate(self)
         return False
-
 
 
 def terminate(executor) -> None:

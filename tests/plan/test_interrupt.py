@@ -9,9 +9,8 @@ import casadi as ca
 import numpy as np
 import pytest
 
+from toolphys.plan.ik import IPOPT_QUIET
 from toolphys.plan.interrupt import solve_interruptibly
-
-QUIET = {"ipopt.print_level": 0, "print_time": 0, "ipopt.sb": "yes"}
 
 
 @pytest.fixture(autouse=True)
@@ -27,7 +26,7 @@ def _rosenbrock_solver(n: int, max_iter: int):
     """IPOPT on the n-dimensional chained Rosenbrock function (seconds at n = 3000, 3000 iterations)."""
     x = ca.SX.sym("x", n)
     f = ca.sum1(100 * (x[1:] - x[:-1] ** 2) ** 2 + (1 - x[:-1]) ** 2)
-    return ca.nlpsol("rosenbrock", "ipopt", {"x": x, "f": f}, {**QUIET, "ipopt.max_iter": max_iter, "ipopt.tol": 1e-14})
+    return ca.nlpsol("rosenbrock", "ipopt", {"x": x, "f": f}, {**IPOPT_QUIET, "ipopt.max_iter": max_iter, "ipopt.tol": 1e-14})
 
 
 def _sigint_after(seconds: float) -> threading.Thread:

@@ -24,11 +24,11 @@ was 4th, 2nd and 3rd, its excess 3.8, 6.7 and 0.6 %.
 
 By planned cost alone it is not among the cheapest: with the walnut below the resting hand,
 pounding it with the hammer's butt (the handle's end, the hammer held by its neck or head) is the
-quickest way to 2.5 m/s at the contact point. Executed, those pushes along the
-handle's axis knock the walnut aside instead of cracking it (for the cheapest, p4 → p1 at 40 knots
-on the 1229-vertex walnut: a contact impulse of 0.58 N s against 10 N s for the person's face
-strike, and the walnut slides 11 cm away within the 0.2 s simulated, where the face strike moves it
-3 mm); the goal, a velocity of the striking part, cannot tell them apart.
+quickest way to 2.5 m/s at the contact point. Executed, those pushes along the handle's axis
+knock the walnut aside instead of cracking it (for the cheapest, p4 → p1 at 40 knots on the
+1229-vertex walnut: a contact impulse of 0.58 N s against 10 N s for the person's face strike, and
+the walnut slides 11 cm away within the 0.2 s simulated, where the face strike moves it 3 mm); the
+goal, a velocity of the striking part, cannot tell them apart.
 """
 
 from __future__ import annotations
@@ -82,12 +82,16 @@ class HumanStrategies:
     verified: int = 0
     effective_rank: int | None = None
 
+    def _producing(self):
+        """The table's rows of executed strategies that produce the effect, cheapest first."""
+        import polars as pl
+
+        return self.table.filter(pl.col("produces_effect").fill_null(False))
+
     @property
     def effective(self) -> int:
         """How many of the executed strategies produce the effect."""
-        import polars as pl
-
-        return self.table.filter(pl.col("produces_effect").fill_null(False)).height if self.verified else 0
+        return self._producing().height if self.verified else 0
 
     @property
     def human_is_cheapest(self) -> bool:
@@ -102,9 +106,9 @@ class HumanStrategies:
 
         if self.effective_rank is None:
             return None
-        effective = self.table.filter(pl.col("produces_effect").fill_null(False))
-        person = effective.filter(pl.col("human_like"))["total"][0]
-        return float(person / effective["total"][0] - 1.0)
+        producing = self._producing()
+        person = producing.filter(pl.col("human_like"))["total"][0]
+        return float(person / producing["total"][0] - 1.0)
 
     @property
     def among_the_cheapest(self) -> bool:
@@ -223,10 +227,10 @@ def draw_human_strategies(result: HumanStrategies, path) -> Path:
               enumerate(zip(shown["affordance"], shown["functional"], shown["grasp_roll"], effects, strict=True))]
     c_qdot, c_u, T = (shown[c].to_numpy() for c in ("C_qdot", "C_u", "T"))
     edges = ["black" if h else "none" for h in shown["human_like"]]
-    failed = (shown["produces_effect"].to_list() if "produces_effect" in shown.columns else [None] * shown.height)
+    produced = shown["produces_effect"].to_list() if "produces_effect" in shown.columns else [None] * shown.height
     stack = ((c_qdot, 0.0, "#4c72b0", "C_q̇"), (c_u, c_qdot, "#dd8452", "C_u"), (T, c_qdot + c_u, "#bbbbbb", "T (s)"))
     for values, bottom, colour, _ in stack:
-        colours = [to_rgba(colour, 0.3 if ok is False else 1.0) for ok in failed]
+        colours = [to_rgba(colour, 0.3 if ok is False else 1.0) for ok in produced]
         ax.bar(x, values, bottom=bottom, color=colours, edgecolor=edges, linewidth=2)
     ax.set_xticks(x, labels, fontsize=7)
     ax.set_ylabel("cost (dimensionless)")
