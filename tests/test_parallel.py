@@ -2,6 +2,7 @@ import operator
 
 import pytest
 
+from tests.extras import require_extra
 from toolphys import ConfigError
 from toolphys.parallel import as_completed, make_executor
 
@@ -48,6 +49,7 @@ def test_a_failing_call_is_carried_by_its_future():
 
 
 def test_dask_local_cluster_matches_serial():
+    require_extra("distributed", "cluster")
     with make_executor("dask", workers=1) as ex:
         futures = [ex.submit(_square, i) for i in range(5)]
         assert sorted(f.result() for f in as_completed(futures)) == [0, 1, 4, 9, 16]

@@ -5,6 +5,7 @@ import pytest
 import trimesh
 from scipy.spatial.transform import Rotation
 
+from tests.reproducibility import assert_reproduced
 from toolphys import AssetError
 from toolphys.assets import data_dir, generate_demos, list_demos, load_demo, load_target, load_tool
 from toolphys.assets.demo_generator import (
@@ -70,13 +71,16 @@ def test_generator_is_reproducible_by_seed():
 
 
 def test_shipped_demos_are_the_generator_output():
+    """Across machines (the shipped files were generated on another CPU) the generator's output
+    agrees within the README's stated tolerance (tests/reproducibility.py), not bit for bit: libm
+    and SIMD paths may differ in the last bit (seen: 1.4e-17 m on an AMD EPYC). On one machine it
+    is bit-identical (test_generator_is_reproducible_by_seed)."""
     for task in ("walnut", "carrot"):
         for name in list_demos(task)[:3]:
             shipped = load_demo(name)
             again = generate_demo(task, shipped.meta["index"], shipped.meta["seed"])
-            np.testing.assert_array_equal(shipped.position, again.position)
-            np.testing.assert_array_equal(shipped.quaternion, again.quaternion)
-            assert shipped.meta == again.meta
+            for key in ("position", "quaternion", "meta", "effect"):
+                assert_reproduced(getattr(again, key), getattr(shipped, key), f"{name}.{key}")
 
 
 def test_bad_generator_requests():

@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 import importlib.util
+import json
 import sys
+import tomllib
 from pathlib import Path
 
 import numpy as np
 import pytest
 import trimesh
 
+from tests.reproducibility import assert_reproduced
 from toolphys.assets.mesh_io import body_count, load_mesh, signed_volume
 from toolphys.assets.tools import TOOL_DENSITIES, list_tools, load_tool, mass_properties
 from toolphys.errors import AssetError
@@ -300,14 +303,31 @@ def _build_script():
     return module
 
 
+def _obj_arrays(path: Path) -> dict:
+    """The vertices (m) and faces of an OBJ file, as arrays."""
+    mesh = trimesh.load(path, process=False)
+    return {"vertices": np.asarray(mesh.vertices, dtype=float), "faces": np.asarray(mesh.faces)}
+
+
+def _tool_files(folder: Path) -> dict:
+    """What a built tool folder holds, parsed: the mesh's arrays, the parts (without the mesh's
+    hash, which changes with the mesh's last bits) and the tool's TOML."""
+    parts = json.loads((folder / "parts.json").read_text())
+    parts.pop("mesh_sha256")
+    return {"mesh": _obj_arrays(folder / "mesh.obj"), "parts": parts,
+            "tool": tomllib.loads((folder / "tool.toml").read_text())}
+
+
 def test_build_script_is_deterministic_and_matches_the_shipped_files(tmp_path):
+    """Bit-identical on one machine; the shipped files (built on another) within the README's
+    cross-machine tolerance (tests/reproducibility.py)."""
     build = _build_script()
     name = "knife"
     first = build.build_tool(name, tmp_path / "a")
     second = build.build_tool(name, tmp_path / "b")
     for file in ("mesh.obj", "parts.json", "tool.toml"):
         assert (first / file).read_bytes() == (second / file).read_bytes()
-        assert (first / file).read_bytes() == (ROOT / "data" / "tools" / name / file).read_bytes()
+    assert_reproduced(_tool_files(first), _tool_files(ROOT / "data" / "tools" / name), name)
     assert load_tool(first).mass == pytest.approx(load_tool(name).mass, rel=1e-12)
 
 

@@ -21,6 +21,7 @@ from tests.evaluate.batch_trials import (
     suicidal_trial,
     wrapped_interrupt_trial,
 )
+from tests.extras import require_extra
 from toolphys import ConfigError, EvaluationError
 from toolphys.evaluate.batch import (
     TrialRecord,
@@ -87,6 +88,7 @@ def test_serial_batch_writes_one_record_per_trial_and_resumes(tmp_path):
 
 
 def test_local_pool_and_dask_cluster_give_identical_records(tmp_path):
+    require_extra("distributed", "cluster")
     specs = [{"x": 0.1 * x, "tag": f"t{x}"} for x in range(6)]
     serial = run_batch(square_trial, specs, tmp_path / "serial", executor="serial", progress=False)
     local = run_batch(square_trial, specs, tmp_path / "local", executor="local", workers=2,

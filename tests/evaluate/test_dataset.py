@@ -9,6 +9,7 @@ import pytest
 
 from tests.evaluate import dataset_trials
 from tests.evaluate.dataset_trials import NOMINAL, specs, synthetic_trace, two_blocks
+from tests.extras import require_extra
 from toolphys import ConfigError, EvaluationError, load_dataset
 from toolphys.evaluate.batch import run_batch, trial_key
 from toolphys.evaluate.dataset import (
@@ -168,6 +169,7 @@ def test_the_same_trials_give_a_bit_identical_dataset_file(tmp_path):
 
 
 def test_local_pool_and_dask_cluster_write_the_same_dataset(tmp_path):
+    require_extra("distributed", "cluster")
     files = []
     for executor in ("local", "dask"):
         folder = tmp_path / executor
