@@ -72,3 +72,24 @@ def test_non_finite_gradient_raises():
     with pytest.raises(SimulationError, match="gradient .* not finite"):
         minimize(Broken(np.array([1.0]), 1e-3), np.array([2.0]), dt=1.0, tolerance=1e-9,
                  max_iterations=5, max_halvings=10, armijo=1e-4, solver=SPDSolver("splu"))
+
+
+def test_pardiso_loads_the_wheels_mkl_runtime_and_leaves_the_environment_alone():
+    """The MKL runtime is found from the ``mkl`` wheel's file list (pypardiso's own search globs
+    the whole environment for every solver) and PARDISO solves with it."""
+    import ctypes
+    import os
+
+    from toolphys.sim.newton import mkl_runtime_library
+
+    library = mkl_runtime_library()
+    assert library is not None and os.path.isfile(library)
+    assert hasattr(ctypes.CDLL(library), "pardiso")
+    before = os.environ.get("PYPARDISO_MKL_RT")
+    rng = np.random.default_rng(0)
+    A = sp.random(40, 40, density=0.1, random_state=rng)
+    H = (A @ A.T + sp.eye(40)).tocsr()
+    b = rng.standard_normal(40)
+    x = SPDSolver("pardiso").factorize(H)(b)
+    np.testing.assert_allclose(H @ x, b, atol=1e-12)
+    assert os.environ.get("PYPARDISO_MKL_RT") == before

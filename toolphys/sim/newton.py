@@ -20,8 +20,11 @@ from __future__ import annotations
 
 import ctypes
 import importlib
+import os
 import time
 from dataclasses import dataclass, field
+from functools import cache
+from importlib import metadata
 from typing import Protocol
 
 import numpy as np
@@ -52,6 +55,25 @@ class NewtonProblem(Protocol):
     def accept(self, y: np.ndarray) -> bool:
         """Called on every accepted iterate; returns True when the energy's definition changed."""
         ...
+
+
+@cache
+def mkl_runtime_library() -> str | None:
+    """Path of MKL's runtime library (``libmkl_rt``) from the file list of the installed ``mkl``
+    wheel, or ``None`` when there is none.
+
+    pypardiso looks for it with ``find_library`` and, failing that (a wheel's library is not on
+    the loader's path), globs every file under ``sys.prefix/lib*`` for each new solver: 1.9 s per
+    simulation in a fresh virtual environment holding this project's dependencies.
+    """
+    try:
+        files = metadata.files("mkl") or []
+    except metadata.PackageNotFoundError:
+        return None
+    for file in sorted(files, key=lambda f: len(str(f))):
+        if file.name.startswith(("libmkl_rt.so", "libmkl_rt.dylib", "mkl_rt")):
+            return str(file.locate())
+    return None
 
 
 def available_linear_solvers() -> list[str]:
@@ -124,7 +146,7 @@ class SPDSolver:
         import pypardiso
 
         if self._pardiso is None:
-            self._pardiso = pypardiso.PyPardisoSolver(mtype=2)
+            self._pardiso = _new_pardiso(pypardiso)
             set_threads = self._pardiso.libmkl.MKL_Domain_Set_Num_Threads
             set_threads.argtypes = [ctypes.c_int, ctypes.c_int]
             set_threads.restype = ctypes.c_int
@@ -150,6 +172,21 @@ class SPDSolver:
             return solver._call_pardiso(upper, np.asarray(b, dtype=np.float64).reshape(-1, 1)).ravel()
 
         return solve
+
+
+def _new_pardiso(pypardiso):
+    """A ``PyPardisoSolver`` (real SPD) that loads `mkl_runtime_library` instead of searching for
+    it; ``$PYPARDISO_MKL_RT``, when set, still wins."""
+    library = os.environ.get("PYPARDISO_MKL_RT") or mkl_runtime_library()
+    if library is None:
+        return pypardiso.PyPardisoSolver(mtype=2)
+    before = os.environ.get("PYPARDISO_MKL_RT")
+    os.environ["PYPARDISO_MKL_RT"] = library
+    try:
+        return pypardiso.PyPardisoSolver(mtype=2)
+    finally:
+        if before is None:
+            del os.environ["PYPARDISO_MKL_RT"]
 
 
 @dataclass
