@@ -17,7 +17,7 @@ import numpy as np
 from toolphys.errors import PlanningError
 from toolphys.json_file import read_json_file
 
-__all__ = ["Strategy"]
+__all__ = ["Strategy", "strategy_files"]
 
 
 @dataclass
@@ -70,11 +70,17 @@ class Strategy:
         }
 
     def save(self, path) -> Path:
-        """Write ``path.json`` and ``path.parquet`` (any suffix of ``path`` is replaced)."""
+        """Write ``<stem>.json`` and ``<stem>.parquet``; return the JSON's path.
+
+        Parameters
+        ----------
+        path : the stem, or either file's path: only a ``.json`` or ``.parquet`` suffix is
+            stripped, so ``p2__p6__0.785398`` keeps its digits.
+        """
         import polars as pl
 
-        path = Path(path).with_suffix("")
-        path.parent.mkdir(parents=True, exist_ok=True)
+        js, pq = strategy_files(path)
+        js.parent.mkdir(parents=True, exist_ok=True)
         tr = self.trajectory
         columns = {"t": np.asarray(tr["t"], float)}
         n = columns["t"].shape[0]
@@ -86,30 +92,33 @@ class Strategy:
                 values = np.vstack([values, np.full((n - values.shape[0], values.shape[1]), np.nan)])
             for i in range(values.shape[1]):
                 columns[f"{key}_{i}"] = values[:, i]
-        pl.DataFrame(columns).write_parquet(path.with_suffix(".parquet"))
+        pl.DataFrame(columns).write_parquet(pq)
         meta = {
             "robot": self.robot, "tool": self.tool, "affordance": self.affordance, "functional": self.functional,
             "grasp_roll": self.grasp_roll, "goal_mode": self.goal_mode, "cost": self.cost, "status": self.status,
             "goal": None if self.goal is None else self.goal.to_dict(), "meta": self.meta,
         }
-        path.with_suffix(".json").write_text(json.dumps(meta, indent=2, default=float))
-        return path.with_suffix(".json")
+        js.write_text(json.dumps(meta, indent=2, default=float))
+        return js
 
     @classmethod
     def load(cls, path, *, robot=None, tool=None) -> Strategy:
         """Read a strategy written by `save`; `PlanningError` naming the missing or bad file.
 
-        With ``robot`` and ``tool`` (`Robot` / `Tool` objects, or names for
-        `toolphys.assets.load_robot` / `load_tool`) the VKC is rebuilt from the saved parts and
-        roll (`toolphys.plan.build_vkc`); a robot or tool other than the saved one is a
-        `PlanningError`.
+        Parameters
+        ----------
+        path : the stem, or either file's path (only a ``.json`` or ``.parquet`` suffix is
+            stripped, as in `save`).
+        robot, tool : `Robot` / `Tool` objects, or names for `toolphys.assets.load_robot` /
+            `load_tool`. With both, the VKC is rebuilt from the saved parts and roll
+            (`toolphys.plan.build_vkc`); a robot or tool other than the saved one is a
+            `PlanningError`.
         """
         import polars as pl
 
         from toolphys.goal import GoalSpec
 
-        path = Path(path).with_suffix("")
-        js, pq = path.with_suffix(".json"), path.with_suffix(".parquet")
+        js, pq = strategy_files(path)
         for f in (js, pq):
             if not f.is_file():
                 raise PlanningError(f"strategy file {f} does not exist (a strategy is a .json and a .parquet)")
@@ -129,6 +138,13 @@ class Strategy:
             trajectory={"t": table["t"].to_numpy(), "q": q, "qdot": qdot, "u": u},
             cost=meta["cost"], status=meta["status"], goal=goal, vkc=vkc, meta=meta.get("meta", {}),
         )
+
+
+def strategy_files(path) -> tuple[Path, Path]:
+    """The ``(<stem>.json, <stem>.parquet)`` of a strategy saved at ``path`` (see `Strategy.save`)."""
+    path = Path(path)
+    stem = path.with_suffix("") if path.suffix in (".json", ".parquet") else path
+    return stem.with_name(f"{stem.name}.json"), stem.with_name(f"{stem.name}.parquet")
 
 
 def _rebuild_vkc(meta: dict, robot, tool, source: Path):

@@ -1,8 +1,9 @@
 """``python -m toolphys.run plan``: search every strategy of a tool for a robot and a goal.
 
 Outputs in ``--out``: ``settings.json`` and ``goal.json`` (what was asked), ``strategies/`` (each
-strategy as it finishes, written atomically), ``strategies.parquet`` / ``.csv`` (the ranked
-table), ``best.json`` + ``best.parquet`` (the best trajectory) and ``plan.rrd`` (its recording).
+strategy as it finishes, written atomically by `toolphys.plan.save_strategy`),
+``strategies.parquet`` / ``.csv`` (the ranked table), ``best.json`` + ``best.parquet`` (the best
+trajectory) and ``plan.rrd`` (its recording).
 Re-running with the same ``--out`` and settings skips the strategies already in ``strategies/``.
 """
 
@@ -11,7 +12,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import time
 from pathlib import Path
 
@@ -64,7 +64,7 @@ def run(args) -> int:
     from toolphys.assets import load_robot, load_tool
     from toolphys.goal import GoalSpec
     from toolphys.parallel import make_executor
-    from toolphys.plan import build_vkc, search
+    from toolphys.plan import build_vkc, load_strategies, save_strategy, search
     from toolphys.record.plan import record_strategy
 
     robot = load_robot(args.robot, ee_frame=args.ee_frame)
@@ -77,7 +77,7 @@ def run(args) -> int:
     _check_resume(out, settings)
     goal.save(out / "goal.json")
     folder = out / "strategies"
-    known = _load_known(folder)
+    known = load_strategies(folder)
     if known:
         print(f"resuming: {len(known)} strategies already in {folder}")
     rolls = tuple(2 * math.pi * k / args.rolls for k in range(args.rolls))
@@ -93,7 +93,7 @@ def run(args) -> int:
                         functionals=args.functionals, rolls=rolls, goal_mode=args.goal_mode, knots=args.knots,
                         band_backs=not args.one_side,
                         transcription=args.transcription, seed=args.seed, progress=progress, known=known,
-                        on_result=lambda strategy: _save_atomic(strategy, folder), compile=args.compile)
+                        on_result=lambda strategy: save_strategy(strategy, folder), compile=args.compile)
     bar.close()
     table = result.table
     table.write_parquet(out / "strategies.parquet")
@@ -124,29 +124,6 @@ def _check_resume(out: Path, settings: dict) -> None:
             changed = sorted(k for k in settings if previous.get(k) != json.loads(json.dumps(settings[k])))
             raise ConfigError(f"{out} holds a search with other settings ({', '.join(changed)}); use another --out")
     path.write_text(json.dumps(settings, indent=2))
-
-
-def _key(strategy) -> tuple:
-    return (strategy.affordance, strategy.functional, float(strategy.grasp_roll))
-
-
-def _load_known(folder: Path) -> dict:
-    from toolphys.plan import Strategy
-
-    if not folder.is_dir():
-        return {}
-    strategies = (Strategy.load(p) for p in sorted(folder.glob("*.json")))
-    return {_key(s): s for s in strategies}
-
-
-def _save_atomic(strategy, folder: Path) -> None:
-    """Save under a temporary stem, then rename: the parquet first, the JSON (the marker) last."""
-    folder.mkdir(parents=True, exist_ok=True)
-    stem = f"{strategy.affordance}__{strategy.functional}__{strategy.grasp_roll:.6f}"
-    tmp = folder / f".tmp-{stem}"
-    strategy.save(tmp)
-    os.replace(tmp.with_suffix(".parquet"), (folder / stem).with_suffix(".parquet"))
-    os.replace(tmp.with_suffix(".json"), (folder / stem).with_suffix(".json"))
 
 
 def _baselines(robot, tool, goal, args, out: Path) -> None:
