@@ -73,11 +73,13 @@ def record_target(target, path) -> Path:
 def robot_link_meshes(robot, q=None):
     """World-frame triangle meshes of the robot's visual geometry at configuration ``q``.
 
-    Returns a list of ``(name, vertices (k, 3), faces (m, 3))``; geometry without a readable mesh
-    file (primitive spheres, for instance) is left out.
+    Returns a list of ``(name, vertices (k, 3), faces (m, 3))``, one per visual geometry
+    (`toolphys.assets.visual_meshes`: mesh files and primitives; an unreadable mesh is an
+    `AssetError`).
     """
     import pinocchio as pin
-    import trimesh
+
+    from toolphys.assets.visual_meshes import visual_meshes
 
     q = robot.q0 if q is None else np.asarray(q, dtype=float)
     gmodel = robot.visual_model
@@ -88,18 +90,10 @@ def robot_link_meshes(robot, q=None):
     pin.forwardKinematics(robot.model, data, q)
     pin.updateGeometryPlacements(robot.model, data, gmodel, gdata)
     meshes = []
-    for i, geom in enumerate(gmodel.geometryObjects):
-        path = getattr(geom, "meshPath", "")
-        try:
-            loaded = trimesh.load(path, force="mesh")
-        except Exception:  # unreadable file format (e.g. DAE without pycollada): skip the link
-            continue
-        if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
-            continue
-        vertices = np.asarray(loaded.vertices) * np.asarray(geom.meshScale)
-        placement = gdata.oMg[i].homogeneous  # the base placement is part of the model
-        vertices = vertices @ placement[:3, :3].T + placement[:3, 3]
-        meshes.append((geom.name, vertices, np.asarray(loaded.faces)))
+    for mesh in visual_meshes(gmodel):
+        placement = gdata.oMg[mesh.index].homogeneous  # the base placement is part of the model
+        vertices = mesh.vertices @ placement[:3, :3].T + placement[:3, 3]
+        meshes.append((mesh.name, vertices, mesh.faces))
     return meshes
 
 

@@ -16,6 +16,7 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
+from toolphys.assets.visual_meshes import visual_meshes
 from toolphys.errors import PlanningError
 from toolphys.record.stream import open_recording
 
@@ -36,21 +37,6 @@ def _blueprint(title: str):
         ),
         collapse_panels=True,
     )
-
-
-def _local_meshes(visual_model):
-    import trimesh
-
-    out = []
-    for i, geom in enumerate(visual_model.geometryObjects):
-        try:
-            loaded = trimesh.load(getattr(geom, "meshPath", ""), force="mesh")
-        except Exception:  # unreadable mesh format: that link is left out of the recording
-            continue
-        if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
-            continue
-        out.append((i, geom.name, np.asarray(loaded.vertices) * np.asarray(geom.meshScale), np.asarray(loaded.faces)))
-    return out
 
 
 def record_strategy(strategy, path, *, vkc=None) -> Path:
@@ -76,7 +62,7 @@ def record_strategy(strategy, path, *, vkc=None) -> Path:
         rec.log("/goal/velocity", rr.Arrows3D(origins=[goal.contact_point], vectors=[ARROW_SECONDS * goal.v_tool],
                                               colors=[60, 200, 60], labels=["goal v_tool"]), static=True)
     visual = robot.visual_model
-    links = _local_meshes(visual) if visual is not None else []
+    links = visual_meshes(visual)
     for _, name, vertices, faces in links:
         rec.log(f"/robot/{name}", rr.Mesh3D(vertex_positions=vertices, triangle_indices=faces,
                                             albedo_factor=[200, 200, 210, 255]), static=True)

@@ -17,23 +17,16 @@ ARROW_SECONDS = 0.1
 
 
 def link_hulls(robot) -> list[tuple[int, str, np.ndarray, np.ndarray]]:
-    """``(geometry index, name, vertices (k, 3), faces (m, 3))`` of each visual link's convex hull,
-    in its own geometry frame (m); links without a readable mesh are left out."""
+    """``(geometry index, name, vertices (k, 3), faces (m, 3))`` of each visual geometry's convex
+    hull, in its own geometry frame (m) (`toolphys.assets.visual_meshes`)."""
     import trimesh
 
-    visual = robot.visual_model
-    if visual is None:
-        return []
+    from toolphys.assets.visual_meshes import visual_meshes
+
     out = []
-    for i, geom in enumerate(visual.geometryObjects):
-        try:
-            loaded = trimesh.load(getattr(geom, "meshPath", ""), force="mesh")
-        except Exception:  # unreadable mesh format: that link is left out of the view
-            continue
-        if not isinstance(loaded, trimesh.Trimesh) or len(loaded.faces) == 0:
-            continue
-        hull = trimesh.Trimesh(np.asarray(loaded.vertices) * np.asarray(geom.meshScale)).convex_hull
-        out.append((i, geom.name, np.asarray(hull.vertices), np.asarray(hull.faces)))
+    for mesh in visual_meshes(robot.visual_model):
+        hull = trimesh.Trimesh(mesh.vertices).convex_hull
+        out.append((mesh.index, mesh.name, np.asarray(hull.vertices), np.asarray(hull.faces)))
     return out
 
 
