@@ -27,3 +27,28 @@ def test_unknown_job_lists_valid_jobs(capsys):
     assert "unknown job 'no-such-job'" in err
     for name in job_names():
         assert name in err
+
+
+def _options(job):
+    """{option string: argparse action} of a job's parser."""
+    import argparse
+
+    from toolphys.run.cli import _job_module
+
+    parser = argparse.ArgumentParser()
+    _job_module(job).configure(parser)
+    return {s: a for a in parser._actions for s in a.option_strings}
+
+
+def test_the_executor_options_mean_the_same_in_every_job():
+    """Every job that runs work in parallel takes --executor/--workers/--address with the same
+    choices and defaults (defined once, toolphys.run.options)."""
+    from toolphys.parallel import EXECUTORS
+
+    parallel = [job for job in job_names() if "--executor" in _options(job)]
+    assert {"calibrate", "dataset", "pipeline", "placement", "plan", "reproduce"} <= set(parallel)
+    for job in parallel:
+        options = _options(job)
+        assert tuple(options["--executor"].choices) == EXECUTORS and options["--executor"].default == "local"
+        assert options["--workers"].type is int and options["--workers"].default is None
+        assert options["--address"].default is None

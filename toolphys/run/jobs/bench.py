@@ -8,6 +8,7 @@ import time
 from pathlib import Path
 
 from toolphys.errors import ConfigError
+from toolphys.run.options import add_out_option
 
 SUMMARY = "benchmarks: sim, batch, learn, plan (figures printed and saved under runs/)"
 
@@ -23,7 +24,7 @@ TARGETS = {
 def configure(parser):
     parser.add_argument("target", choices=sorted(TARGETS), help="what to measure")
     parser.add_argument("--quick", action="store_true", help="smaller sizes, for a smoke run")
-    parser.add_argument("--out", type=Path, default=None, help="output folder (default runs/bench-<target>-<time>)")
+    add_out_option(parser, "runs/bench-<target>-<time>")
 
 
 def run(args) -> int:

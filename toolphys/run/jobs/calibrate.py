@@ -6,6 +6,8 @@ import json
 import time
 from pathlib import Path
 
+from toolphys.run.options import add_executor_options, add_out_option
+
 SUMMARY = "calibrate the target's E and fracture stretch to the demonstrations' observed effects"
 
 
@@ -17,12 +19,10 @@ def configure(parser):
     parser.add_argument("--target", default=None, help="simulate another target (e.g. walnut_coarse)")
     parser.add_argument("--steps", type=int, default=None, help="steps per trial (default: the task's)")
     parser.add_argument("--max-demos", type=int, default=None, help="demonstrations simulated per material (cut rule)")
-    parser.add_argument("--workers", type=int, default=None, help="parallel trials (default: the cores)")
-    parser.add_argument("--executor", default="local", choices=["local", "dask", "serial"])
-    parser.add_argument("--address", default=None, help="Dask scheduler tcp://host:port")
+    add_executor_options(parser, "trials")
     parser.add_argument("--no-write", action="store_true",
                         help="do not write the best material (to the task TOML, or with --target to the target's material.toml)")
-    parser.add_argument("--out", type=Path, default=None, help="output folder (default runs/calibrate-<task>)")
+    add_out_option(parser, "runs/calibrate-<task>")
 
 
 def run(args) -> int:

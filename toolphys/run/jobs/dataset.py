@@ -11,7 +11,7 @@ import json
 import shlex
 from pathlib import Path
 
-from toolphys.parallel import EXECUTORS
+from toolphys.run.options import add_executor_options, add_out_option
 
 SUMMARY = "simulate a task's demonstrations (x repeats, material randomised) into a resumable dataset"
 
@@ -27,9 +27,7 @@ def configure(parser):
     parser.add_argument("--steps", type=int, default=None, help="override the task's number of steps")
     parser.add_argument("--dt", type=float, default=None, help="override the task's time step (s)")
     parser.add_argument("--limit", type=int, default=None, metavar="N", help="run only the first N trials")
-    parser.add_argument("--executor", choices=EXECUTORS, default="local", help="where trials run (default local)")
-    parser.add_argument("--workers", type=int, default=None, metavar="N", help="worker processes (default: cores)")
-    parser.add_argument("--address", default=None, help="Dask scheduler tcp://host:port (with --executor dask)")
+    add_executor_options(parser, "trials")
     parser.add_argument("--retry-failed", action="store_true", help="run again the trials that failed before")
     parser.add_argument("--no-traces", action="store_true", help="do not keep each trial's trace")
     parser.add_argument("--record", action="store_true",
@@ -37,8 +35,7 @@ def configure(parser):
     parser.add_argument("--recordings", type=Path, default=Path("recordings"), metavar="DIR",
                         help="where --record writes, into DIR/<out folder name>/ (default recordings/)")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
-    parser.add_argument("--out", type=Path, default=None, metavar="DIR",
-                        help="dataset folder (default runs/dataset-TASK); rerun into it to resume")
+    add_out_option(parser, "runs/dataset-TASK; rerun into it to resume", what="dataset folder")
 
 
 def regeneration_command(args) -> str:

@@ -11,7 +11,7 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from toolphys.parallel import EXECUTORS
+from toolphys.run.options import add_executor_options, add_out_option
 
 SUMMARY = "the whole loop: simulate demos, learn the PRG and a goal, plan for a robot, execute the best"
 
@@ -31,11 +31,9 @@ def configure(parser):
     parser.add_argument("--knots", type=int, default=d.knots, help=f"optimal-control intervals (default {d.knots})")
     parser.add_argument("--learn-time", type=float, default=d.learn_time, help="seconds cap of one regression search")
     parser.add_argument("--seed", type=int, default=d.seed)
-    parser.add_argument("--executor", choices=EXECUTORS, default="local", help="where trials and plans run")
-    parser.add_argument("--workers", type=int, default=None, help="worker processes (default: the cores)")
-    parser.add_argument("--address", default=None, help="Dask scheduler tcp://host:port")
+    add_executor_options(parser, "trials and plans")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
-    parser.add_argument("--out", type=Path, default=None, help="output folder (default runs/pipeline-<time>)")
+    add_out_option(parser, "runs/pipeline-<time>")
 
 
 def run(args) -> int:

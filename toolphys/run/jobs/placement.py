@@ -11,7 +11,7 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from toolphys.parallel import EXECUTORS
+from toolphys.run.options import add_executor_options, add_out_option
 
 SUMMARY = "Fig. 4 at several table heights and walnut distances: where does the person's strategy rank?"
 
@@ -29,11 +29,9 @@ def configure(parser):
                              "so the table gives the person's rank and cost excess among those that crack it "
                              "(default 0: the ranking by planned cost only)")
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--executor", choices=EXECUTORS, default="local", help="where the strategies are solved")
-    parser.add_argument("--workers", type=int, default=None, help="worker processes (default: the cores)")
-    parser.add_argument("--address", default=None, help="Dask scheduler tcp://host:port")
+    add_executor_options(parser, "strategy solves")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
-    parser.add_argument("--out", type=Path, default=None, help="output folder (default runs/placement-<time>)")
+    add_out_option(parser, "runs/placement-<time>")
 
 
 def run(args) -> int:

@@ -16,6 +16,7 @@ import time
 from pathlib import Path
 
 from toolphys.errors import ConfigError
+from toolphys.run.options import add_executor_options, add_out_option
 
 SUMMARY = "plan tool use: rank every (grasp, striking part, roll) for a robot and a goal; record the best"
 
@@ -26,7 +27,7 @@ def configure(parser):
     parser.add_argument("--tool", default="hammer", help="tool name or mesh path")
     parser.add_argument("--goal", type=Path, default=None,
                         help="GoalSpec JSON (default: strike the workspace target's top at 3 m/s straight down)")
-    parser.add_argument("--out", type=Path, default=None, help="output folder (default runs/plan-<robot>-<tool>-<time>)")
+    add_out_option(parser, "runs/plan-<robot>-<tool>-<time>; rerun into it to resume")
     parser.add_argument("--knots", type=int, default=40, help="optimal-control intervals (default 40)")
     parser.add_argument("--transcription", choices=("inverse", "forward"), default="inverse")
     parser.add_argument("--compile", action=argparse.BooleanOptionalAction, default=True,
@@ -40,9 +41,7 @@ def configure(parser):
     parser.add_argument("--one-side", action="store_true",
                         help="hold each handle band only from the side its part normal gives (no <band>_back)")
     parser.add_argument("--functionals", nargs="*", default=None, help="striking parts to try (default: all)")
-    parser.add_argument("--executor", choices=("local", "dask", "serial"), default="local")
-    parser.add_argument("--workers", type=int, default=None, help="worker processes (default: the machine's cores)")
-    parser.add_argument("--address", default=None, help="Dask scheduler address, tcp://host:port")
+    add_executor_options(parser, "strategy solves")
     parser.add_argument("--seed", type=int, default=0, help="seed of the IK restarts")
     parser.add_argument("--baselines", action="store_true",
                         help="also plan the kinematic baseline (and mimic --demo) with the person's parts")

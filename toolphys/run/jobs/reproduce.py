@@ -10,7 +10,7 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from toolphys.parallel import EXECUTORS
+from toolphys.run.options import add_executor_options, add_out_option
 
 SUMMARY = "run the paper's five experiments (Fig. 4, 6a, 7, 8, Table I) into report.md; --quick for minutes"
 
@@ -20,12 +20,9 @@ def configure(parser):
                         help="fewer parts and trials, short trials on the coarse walnut (minutes, not hours)")
     parser.add_argument("--trials", type=int, default=None, help="Table I trials per robot and planner (override)")
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--executor", choices=EXECUTORS, default="local", help="where plans and trials run")
-    parser.add_argument("--workers", type=int, default=None, help="worker processes (default: the cores)")
-    parser.add_argument("--address", default=None, help="Dask scheduler tcp://host:port")
+    add_executor_options(parser, "plans and trials")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
-    parser.add_argument("--out", type=Path, default=None,
-                        help="output folder (default runs/reproduce-<quick|full>-<time>); rerun into it to resume")
+    add_out_option(parser, "runs/reproduce-<quick|full>-<time>; rerun into it to resume")
 
 
 def run(args) -> int:
