@@ -13,6 +13,7 @@ def _():
     import numpy as np
     import polars as pl
 
+    from toolphys.evaluate import load_dataset
     from toolphys.learn import PRG, GoalSampler
     from toolphys.learn.explore import (
         SYNTHETIC,
@@ -37,6 +38,7 @@ def _():
         goal_figure,
         goal_table,
         json,
+        load_dataset,
         mean_goal,
         mo,
         np,
@@ -72,11 +74,11 @@ def _(RUNS, SYNTHETIC, find_datasets, find_prgs, mo):
 
 
 @app.cell
-def _(PRG, explore_dataset, mo, search_engine, timed_idsr):
+def _(PRG, explore_dataset, load_dataset, mo, search_engine, timed_idsr):
     @mo.cache
     def learned(source, prg_file):
         """The dataset and its PRG: loaded from ``prg_file``, or learned by IDSR when it is empty."""
-        frame = explore_dataset(source)
+        frame = explore_dataset(source, load=load_dataset)
         if prg_file:
             return frame, PRG.load(prg_file)
         return frame, timed_idsr(frame, "effect.pieces", max_time=5.0, engine=search_engine("fast"))[0]

@@ -11,6 +11,7 @@ def _():
 
     import marimo as mo
 
+    from toolphys.evaluate import load_dataset
     from toolphys.learn.explore import (
         BUDGETS,
         SYNTHETIC,
@@ -42,6 +43,7 @@ def _():
         json,
         learning_frame,
         law_table,
+        load_dataset,
         mo,
         plain_comparison,
         prg_png,
@@ -76,8 +78,8 @@ def _(BUDGETS, RUNS, SYNTHETIC, find_datasets, mo):
 
 
 @app.cell
-def _(dataset_choice, explore_dataset, mo):
-    frame = explore_dataset(dataset_choice.value)
+def _(dataset_choice, explore_dataset, load_dataset, mo):
+    frame = explore_dataset(dataset_choice.value, load=load_dataset)
     targets = sorted(c for c in frame.columns if c.startswith("effect."))
     target_choice = mo.ui.dropdown(options=targets, value="effect.pieces" if "effect.pieces" in targets else targets[0], label="effect to explain")
     target_choice
@@ -100,11 +102,11 @@ def _(frame, hierarchy_outline, hierarchy_table, learning_frame, mo, target_choi
 
 
 @app.cell
-def _(explore_dataset, mo, search_engine, timed_idsr):
+def _(explore_dataset, load_dataset, mo, search_engine, timed_idsr):
     @mo.cache
     def learn(source, target, budget, n_seeds, seed, max_time):
         """IDSR on the dataset ``source`` with the named budget (cached on the inputs)."""
-        return timed_idsr(explore_dataset(source), target, seed=seed, n_seeds=n_seeds, max_time=max_time, engine=search_engine(budget))
+        return timed_idsr(explore_dataset(source, load=load_dataset), target, seed=seed, n_seeds=n_seeds, max_time=max_time, engine=search_engine(budget))
 
     return (learn,)
 

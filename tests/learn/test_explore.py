@@ -21,6 +21,7 @@ from toolphys.learn.explore import (
     learning_frame,
     plain_comparison,
     prg_png,
+    read_dataset,
     search_engine,
 )
 
@@ -39,6 +40,45 @@ def test_dataset_folders_and_prg_files_are_found_at_any_depth(tmp_path):
     assert find_prgs(tmp_path) == {"c/prg.json": tmp_path / "c" / "prg.json"}
     assert find_datasets(tmp_path / "absent") == {}
     assert explore_dataset(tmp_path / "a" / "b").height == 30
+
+
+def test_a_loaded_frame_is_passed_through_collected():
+    frame = planted_dataset(20, seed=1)
+    assert explore_dataset(frame).equals(frame)
+    assert explore_dataset(frame.lazy()).equals(frame)
+
+
+def test_the_loader_is_passed_in_and_its_lazy_frame_collected():
+    seen = []
+
+    def load(source):
+        seen.append(source)
+        return planted_dataset(12).lazy()
+
+    frame = explore_dataset("runs/somewhere", load=load)
+    assert seen == ["runs/somewhere"] and isinstance(frame, pl.DataFrame) and frame.height == 12
+
+
+def test_the_default_reader_reads_parquet_and_csv_and_names_what_is_wrong(tmp_path):
+    frame = planted_dataset(15)
+    frame.write_parquet(tmp_path / "trials.parquet")
+    frame.write_csv(tmp_path / "trials.csv")
+    assert read_dataset(tmp_path / "trials.parquet").equals(frame)
+    assert read_dataset(tmp_path / "trials.csv").height == 15
+    with pytest.raises(LearnError, match="no 'dataset.parquet'"):
+        read_dataset(tmp_path)
+    with pytest.raises(LearnError, match="no dataset at"):
+        explore_dataset(tmp_path / "missing.parquet")
+    (tmp_path / "bad.parquet").write_bytes(b"not parquet")
+    with pytest.raises(LearnError, match="not a readable parquet"):
+        read_dataset(tmp_path / "bad.parquet")
+
+
+def test_the_evaluate_loader_reads_a_shipped_dataset_by_name():
+    """What the notebooks pass in: `toolphys.evaluate.load_dataset` (learn itself may not import it)."""
+    from toolphys.evaluate import load_dataset
+
+    assert explore_dataset("walnut", load=load_dataset).equals(load_dataset("walnut", lazy=False))
 
 
 def test_hierarchy_table_agrees_with_the_hierarchy():

@@ -33,6 +33,7 @@ __all__ = [
     "search_engine",
     "find_datasets",
     "find_prgs",
+    "read_dataset",
     "explore_dataset",
     "hierarchy_table",
     "hierarchy_outline",
@@ -88,15 +89,51 @@ def find_prgs(root="runs") -> dict[str, Path]:
     return {str(p.relative_to(root)): p for p in sorted(root.rglob("prg.json"))}
 
 
-def explore_dataset(source=SYNTHETIC, *, n: int = 200, noise: float = 0.01, seed: int = 0) -> pl.DataFrame:
-    """The dataset to explore: the planted-chain synthetic one (``source == "synthetic"``, ``n``
-    trials, relative ``noise``, ``seed``) or a dataset folder / parquet file read by
-    `toolphys.evaluate.load_dataset` (collected if lazy)."""
-    if str(source) == SYNTHETIC:
-        return planted_dataset(n, noise=noise, seed=seed)
-    from toolphys.evaluate.dataset import load_dataset
+def read_dataset(source) -> pl.DataFrame:
+    """A dataset read with polars alone: a dataset folder's ``dataset.parquet`` (the folders
+    `find_datasets` lists), or a ``.parquet`` / ``.csv`` file (one row per trial).
 
-    frame = load_dataset(source)
+    This is the explorer's default reader, so that learning needs nothing of the simulator's
+    rooms (DESIGN §2). It does not gather unwritten trial records nor know the shipped datasets'
+    names: a caller that may import `toolphys.evaluate` passes ``load=toolphys.evaluate.load_dataset``
+    to `explore_dataset` for those.
+    """
+    path = Path(source)
+    if path.is_dir():
+        if not (path / _DATASET_FILE).is_file():
+            raise LearnError(f"{path} is not a dataset folder: it has no '{_DATASET_FILE}' "
+                             "(pass load=toolphys.evaluate.load_dataset to read trial records or a shipped dataset)")
+        path = path / _DATASET_FILE
+    if not path.is_file():
+        raise LearnError(f"no dataset at {path}: give a folder holding '{_DATASET_FILE}', a .parquet or a .csv file, "
+                         f"or '{SYNTHETIC}'")
+    if path.suffix == ".csv":
+        return pl.read_csv(path)
+    try:
+        return pl.read_parquet(path)
+    except Exception as exc:  # polars raises several error types for a bad file
+        raise LearnError(f"{path} is not a readable parquet dataset: {exc}") from exc
+
+
+def explore_dataset(source=SYNTHETIC, *, load=None, n: int = 200, noise: float = 0.01, seed: int = 0) -> pl.DataFrame:
+    """The dataset to explore, as a polars DataFrame.
+
+    Parameters
+    ----------
+    source : ``"synthetic"`` (the planted-chain dataset: ``n`` trials, relative ``noise``,
+        ``seed``), a polars DataFrame / LazyFrame already loaded (returned, collected), or what
+        ``load`` reads.
+    load : a callable ``load(source)`` returning a DataFrame or LazyFrame (collected here), e.g.
+        ``toolphys.evaluate.load_dataset``, which also reads trial records and shipped datasets by
+        name; default `read_dataset` (parquet or CSV with polars). Learning does not import
+        `toolphys.evaluate` itself (DESIGN §2): the notebooks and the CLI pass it in.
+    """
+    if isinstance(source, (pl.DataFrame, pl.LazyFrame)):
+        frame = source
+    elif str(source) == SYNTHETIC:
+        return planted_dataset(n, noise=noise, seed=seed)
+    else:
+        frame = (read_dataset if load is None else load)(source)
     return frame.collect() if isinstance(frame, pl.LazyFrame) else frame
 
 
