@@ -131,13 +131,16 @@ def _(
 
 
 @app.cell
-def _(folder, mo, task, trace, trial_outcome):
-    outcome = trial_outcome(trace, task)
+def _(folder, mo, trace, trial_outcome):
+    outcome = trial_outcome(trace)
     mo.vstack(
         [
             mo.hstack(
                 [
-                    mo.stat(outcome["effect"], label="effect", caption=f"rule of task {task.name}"),
+                    mo.stat(
+                        outcome["effect"], label="effect",
+                        caption=f"{outcome['rule']} rule: {outcome['broken_fraction']:.1%} of the faces broke",
+                    ),
                     mo.stat(str(outcome["pieces"]), label="pieces", caption=f"largest {outcome['largest_fragment']:.0%} of the volume"),
                     mo.stat(f"{outcome['peak_contact_force']:.1f} N", label="peak contact force"),
                     mo.stat(f"{outcome['steps']}", label="steps", caption=f"{outcome['duration'] * 1e3:.0f} ms simulated"),

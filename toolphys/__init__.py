@@ -38,6 +38,7 @@ _EXPORTS = {
     # simulation
     "simulate": "toolphys.sim",
     "Trace": "toolphys.sim",
+    "Effect": "toolphys.sim",
     # batch
     "load_dataset": "toolphys.evaluate",
     # learning

@@ -2,7 +2,11 @@
 
 Every error a user can provoke derives from :class:`ToolphysError`, so ``except ToolphysError``
 catches all of them. Messages say what was wrong, where (file, field, step), and what is valid.
+Data an error carries are declared constructor arguments (`SimulationError`'s ``trace``).
+This module imports nothing of toolphys, so every room may raise its errors.
 """
+
+from __future__ import annotations
 
 __all__ = [
     "ToolphysError",
@@ -29,7 +33,28 @@ class AssetError(ToolphysError, ValueError):
 
 
 class SimulationError(ToolphysError, RuntimeError):
-    """A simulation cannot start or cannot continue (intersection, divergence, NaN)."""
+    """A simulation cannot start or cannot continue (intersection, divergence, NaN).
+
+    Parameters
+    ----------
+    message : str
+        What went wrong, and where (step, time in s, quantity).
+    trace : toolphys.sim.Trace, optional
+        The trial up to the failing step, when a running simulation failed
+        (`toolphys.sim.Simulation.run`): frames 0 … k − 1 for a failure in step k.
+
+    Attributes
+    ----------
+    trace : toolphys.sim.Trace or None
+        The partial trace given to the constructor; None for an error raised before a run
+        started or outside one.
+    """
+
+    trace: object | None
+
+    def __init__(self, message: str = "", *, trace: object | None = None):
+        super().__init__(message)
+        self.trace = trace
 
 
 class LearnError(ToolphysError, ValueError):

@@ -5,8 +5,8 @@ import numpy as np
 from tests.sim.tet_grids import box_tets
 from toolphys.assets.tet_quality import boundary_faces
 from toolphys.assets.types import Material
-from toolphys.evaluate.dataset import randomize_material, trial_row, trial_seed
-from toolphys.sim.effect import EffectRule
+from toolphys.evaluate.dataset import fragment_fractions, randomize_material, trial_row, trial_seed
+from toolphys.sim.effect import Effect, EffectRule
 from toolphys.sim.properties import variable_names
 from toolphys.sim.trace import Trace
 
@@ -38,9 +38,11 @@ def two_blocks(h=0.01, gap=0.005):
     return np.vstack([va, vb]), np.vstack([ta, tb + len(va)]).astype(np.int32)
 
 
-def synthetic_trace(spec):
+def synthetic_trace(spec, broken_fraction=0.0, rule=None):
     """``spec['steps']`` frames of every non-blade registry variable, a smooth function of time
-    and the material; the block splits in the last frame when E < `BREAKS_BELOW`."""
+    and the material; the block splits in the last frame when E < `BREAKS_BELOW`. Its effect is
+    judged as the simulator does, by ``rule`` (default `EffectRule`) on the last frame's fragments
+    with ``broken_fraction`` of the interior faces broken."""
     vertices, tets = box_tets(3, 1, 1)
     trace = Trace({"task": spec["task_name"], "seed": spec["seed"]})
     whole = trace.add_topology(tets, boundary_faces(tets))
@@ -57,12 +59,13 @@ def synthetic_trace(spec):
         row["simulation.contact_pairs"] = float(k >= 2)
         x, topology = last if k == spec["steps"] - 1 else (vertices, whole)
         trace.append(row, x, topology)
+    trace.effect = Effect.judge(fragment_fractions(trace), rule or EffectRule(), broken_fraction)
     return trace
 
 
 def synthetic_trial(spec):
-    """The dataset row of `synthetic_trace` under the default crack rule."""
-    return trial_row(spec, synthetic_trace(spec), EffectRule())
+    """The dataset row of `synthetic_trace` (judged by the default crack rule)."""
+    return trial_row(spec, synthetic_trace(spec))
 
 
 def sometimes_failing_trial(spec):

@@ -70,17 +70,21 @@ def test_fragment_fractions_are_volume_shares_of_connected_blocks():
     assert np.array_equal(fragment_fractions(whole), [1.0])
 
 
-def test_the_simulators_fragment_fractions_take_precedence():
+def test_the_row_holds_the_simulators_effect():
     from toolphys.evaluate.dataset import trial_row
-    from toolphys.sim.effect import EffectRule
+    from toolphys.sim.effect import Effect, EffectRule
 
     spec = specs(randomize=0.0)[0]
     trace = synthetic_trace(spec)  # one block: uncracked by its topology
-    trace.meta["effect"] = {"pieces": 3, "fractions": [0.5, 0.3, 0.2], "broken_fraction": 0.04}
-    row = trial_row(spec, trace, EffectRule())
+    trace.effect = Effect.judge([0.5, 0.3, 0.2], EffectRule(), 0.04)  # the simulator's fragments
+    row = trial_row(spec, trace)
     assert row["effect"] == "cracked"
     assert (row["effect.pieces"], row["effect.largest_fragment"], row["effect.broken_fraction"]) == (3.0, 0.5, 0.04)
-    assert trial_row(spec, trace, EffectRule(max_pieces=2))["effect"] == "smashed"
+    trace.effect = Effect.judge([0.5, 0.3, 0.2], EffectRule(max_pieces=2), 0.04)
+    assert trial_row(spec, trace)["effect"] == "smashed"  # the rule the simulator judged by
+    trace.effect = None
+    with pytest.raises(EvaluationError, match="no effect"):
+        trial_row(spec, trace)
 
 
 def _feature_columns(frame):

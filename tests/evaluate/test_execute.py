@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from toolphys import EvaluationError, load_robot, load_target, load_tool
-from toolphys.evaluate.execute import Trial, effect_rule, execute, success_effect
+from toolphys.evaluate.execute import Trial, execute, success_effect
 from toolphys.evaluate.strategy_motion import (
     follow_through_profile,
     hermite_joint_path,
@@ -14,6 +14,7 @@ from toolphys.evaluate.strategy_motion import (
 )
 from toolphys.goal import GoalSpec
 from toolphys.plan import Planner
+from toolphys.sim.effect import effect_rule
 
 #: walnut top above the task-frame origin (m): the shipped walnut meshes are 28.2 mm tall
 WALNUT_TOP = 0.0282

@@ -47,9 +47,9 @@ def test_saved_traces_are_found_and_reload(tmp_path):
 
 
 def test_outcome_counts_the_fragments_by_the_task_rule():
-    whole = trial_outcome(synthetic_trace(spec_with(2.0 * BREAKS_BELOW)), "walnut")
+    whole = trial_outcome(synthetic_trace(spec_with(2.0 * BREAKS_BELOW)))
     assert (whole["pieces"], whole["largest_fragment"], whole["effect"]) == (1, 1.0, "uncracked")
-    broken = trial_outcome(synthetic_trace(breaking_spec()), "walnut")
+    broken = trial_outcome(synthetic_trace(breaking_spec()))
     assert broken["pieces"] == 2 and broken["largest_fragment"] == pytest.approx(2 / 3)
     assert broken["effect"] == "cracked"
     assert broken["steps"] == 5 and broken["duration"] == pytest.approx(4e-3)
@@ -79,6 +79,7 @@ def test_a_short_coarse_trial_runs_and_is_saved(tmp_path):
     trace = run_trial("walnut", "walnut-000", target="walnut_coarse", steps=2, material=NOMINAL, out=tmp_path / "t")
     assert trace.n_frames == 3 and trace.meta["target"] == "walnut_coarse"
     assert trace.meta["material"]["E"] == NOMINAL.E
-    assert Trace.load(tmp_path / "t").n_frames == 3
+    assert Trace.load(tmp_path / "t").n_frames == 3 and Trace.load(tmp_path / "t").effect == trace.effect
+    assert trial_outcome(trace)["effect"] == trace.effect.status
     with pytest.raises(EvaluationError, match="at least 1 step"):
         run_trial("walnut", "walnut-000", steps=0)

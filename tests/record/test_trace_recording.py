@@ -52,7 +52,7 @@ def test_trace_round_trips_with_its_fields(trace, tmp_path):
 
     loaded = Trace.load(trace.save(tmp_path / "trace"))
     assert loaded.table.equals(trace.table)
-    assert loaded.meta["effect"] == trace.meta["effect"]
+    assert loaded.effect == trace.effect
     for k in (0, trace.n_frames - 1):
         assert np.array_equal(loaded.positions(k), trace.positions(k))
         for name in trace.field_names:

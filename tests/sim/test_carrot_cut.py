@@ -73,12 +73,12 @@ def test_the_blade_angles_are_what_the_trials_claim(trials):
 
 
 def test_an_upright_knife_splits_the_carrot_in_two(trials):
-    effect = trials["upright"].meta["effect"]
-    assert effect["pieces"] >= 2
-    assert effect["status"] == "cut"
-    rule = effect["rule"]
-    pieces = sorted((f for f in effect["fractions"] if f >= rule["min_fragment"]), reverse=True)
-    assert pieces[1] >= rule["min_piece"] and sum(pieces[:2]) >= rule["min_two_largest"] * sum(pieces)
+    effect = trials["upright"].effect
+    assert effect.pieces >= 2
+    assert effect.status == "cut"
+    rule = effect.rule
+    pieces = sorted((f for f in effect.fractions if f >= rule.min_fragment), reverse=True)
+    assert pieces[1] >= rule.min_piece and sum(pieces[:2]) >= rule.min_two_largest * sum(pieces)
     # the split is under the blade: the pieces are the carrot on either side of the plane x = x_cut
     # through the contact point (crumbs and the blade's lean move a few % of the volume)
     carrot = load_target("carrot_coarse")
@@ -90,8 +90,8 @@ def test_an_upright_knife_splits_the_carrot_in_two(trials):
 
 
 def test_a_knife_rolled_far_about_its_edge_does_not_cut_and_meets_less_force(trials):
-    effect = trials["rolled 60°"].meta["effect"]
-    assert effect["status"] == "uncut"
+    effect = trials["rolled 60°"].effect
+    assert effect.status == "uncut"
     force = {name: float(t.table["simulation.contact_force"].max()) for name, t in trials.items()}
     assert force["rolled 60°"] < force["upright"]
 

@@ -43,6 +43,7 @@ def test_newton_cap_names_step_keeps_and_saves_trace(build, tmp_path):
     with pytest.raises(SimulationError, match=r"step \d+ .*Newton did not converge in 2 iterations") as info:
         sim.run(out=tmp_path / "failed")
     trace = info.value.trace
+    assert trace is sim.trace  # the declared field, given where the error is raised
     failed_step = int(str(info.value).split()[1])
     assert trace.n_frames == failed_step  # frames 0 … failed_step − 1 are kept
     saved = Trace.load(tmp_path / "failed")

@@ -41,17 +41,17 @@ def sweep():
 
 def test_a_slow_tap_leaves_one_piece_and_a_hard_strike_breaks_it(sweep):
     (_, slow, _), _, (_, hard, _) = sweep
-    assert slow.meta["effect"]["pieces"] == 1 and slow.meta["effect"]["status"] == "uncracked"
-    assert hard.meta["effect"]["pieces"] >= 2 and hard.meta["effect"]["status"] != "uncracked"
+    assert slow.effect.pieces == 1 and slow.effect.status == "uncracked"
+    assert hard.effect.pieces >= 2 and hard.effect.status != "uncracked"
 
 
 def test_damage_does_not_decrease_with_strike_speed(sweep):
     # noise allowance: none needed at these well separated speeds (0.6, 1.5, 3.3 m/s)
     speeds = [demo.meta["strike_speed"] for demo, _, _ in sweep]
-    broken = [trace.meta["effect"]["broken_fraction"] for _, trace, _ in sweep]
-    pieces = [trace.meta["effect"]["pieces"] for _, trace, _ in sweep]
+    broken = [trace.effect.broken_fraction for _, trace, _ in sweep]
+    pieces = [trace.effect.pieces for _, trace, _ in sweep]
     order = ["uncracked", "cracked", "smashed"]
-    statuses = [order.index(trace.meta["effect"]["status"]) for _, trace, _ in sweep]
+    statuses = [order.index(trace.effect.status) for _, trace, _ in sweep]
     assert speeds == sorted(speeds)
     assert broken == sorted(broken) and pieces == sorted(pieces) and statuses == sorted(statuses)
 
@@ -68,8 +68,8 @@ def test_mass_is_conserved_and_nothing_intersects_through_fracture(sweep):
 def test_effect_columns_follow_the_fragments(sweep):
     _, hard, _ = sweep[-1]
     table = hard.table
-    assert table["effect.pieces"][-1] == hard.meta["effect"]["pieces"]
-    assert table["effect.largest_fragment"][-1] == pytest.approx(hard.meta["effect"]["fractions"][0])
+    assert table["effect.pieces"][-1] == hard.effect.pieces
+    assert table["effect.largest_fragment"][-1] == pytest.approx(hard.effect.largest_fragment)
     assert np.all(np.diff(table["simulation.broken_faces"].to_numpy()) >= 0)
-    assert table["effect.broken_fraction"][-1] == pytest.approx(hard.meta["effect"]["broken_fraction"])
+    assert table["effect.broken_fraction"][-1] == pytest.approx(hard.effect.broken_fraction)
     assert 0.0 < table["effect.broken_fraction"][-1] < 1.0

@@ -38,4 +38,5 @@ def test_cli_simulate_writes_a_trace(tmp_path, capsys):
     assert "Newton iterations per step" in printed and str(out) in printed
     trace = Trace.load(out)
     assert trace.n_frames == 3
+    assert trace.effect.status in trace.effect.rule.statuses and f"status {trace.effect.status}" in printed
     assert np.allclose(np.diff(trace.table["time"].to_numpy()), 0.002)

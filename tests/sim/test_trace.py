@@ -1,10 +1,13 @@
-"""Trace: per-step table, surfaces per frame, save/load round trip, corrupt files."""
+"""Trace: per-step table, surfaces per frame, save/load round trip, the effect, corrupt files."""
+
+import json
 
 import numpy as np
 import pytest
 from polars.testing import assert_frame_equal
 
 from toolphys.errors import SimulationError
+from toolphys.sim.effect import Effect, EffectRule
 from toolphys.sim.scene import build_scene
 from toolphys.sim.settings import SimSettings
 from toolphys.sim.simulate import Simulation
@@ -82,3 +85,38 @@ def test_corrupt_trace_files_are_named(trace, tmp_path):
     (folder / "frames.npz").unlink()
     with pytest.raises(SimulationError, match="has no frames.npz"):
         Trace.load(folder)
+
+
+def _one_tet_trace(effect=None):
+    trace = Trace({"task": "walnut"}, effect=effect)
+    tets = np.array([[0, 1, 2, 3]])
+    trace.append({"step": 0}, np.eye(4, 3), trace.add_topology(tets, np.array([[1, 2, 3], [0, 3, 2], [0, 1, 3], [0, 2, 1]])))
+    return trace
+
+
+def test_the_effect_round_trips_through_a_saved_trace(tmp_path):
+    effect = Effect.judge([0.7, 0.2, 0.1], EffectRule(max_pieces=2), 0.04)
+    back = Trace.load(_one_tet_trace(effect).save(tmp_path / "t"))
+    assert isinstance(back.effect, Effect) and back.effect == effect
+    assert (back.effect.status, back.effect.pieces, back.effect.rule.max_pieces) == ("smashed", 3, 2)
+    assert "effect" not in back.meta
+    assert Trace.load(_one_tet_trace().save(tmp_path / "none")).effect is None
+
+
+def test_a_trace_holding_its_effect_in_meta_still_loads(tmp_path):
+    # traces written before the effect had its own entry: meta["effect"], the dict simulate made
+    folder = _one_tet_trace().save(tmp_path / "old")
+    old = {"pieces": 1, "fractions": [1.0], "broken_fraction": 0.05, "status": "cracked",
+           "rule": vars(EffectRule()).copy()}
+    (folder / "meta.json").write_text(json.dumps({"meta": {"task": "walnut", "effect": old}, "events": []}))
+    back = Trace.load(folder)
+    assert back.effect == Effect((1.0,), 0.05, "cracked", EffectRule()) and back.meta == {"task": "walnut"}
+    (folder / "meta.json").write_text(json.dumps({"meta": {"effect": {**old, "status": "sliced"}}, "events": []}))
+    with pytest.raises(SimulationError, match="meta.json: effect: status 'sliced'"):
+        Trace.load(folder)
+
+
+def test_the_effect_is_an_effect_or_none():
+    trace = _one_tet_trace()
+    with pytest.raises(SimulationError, match="effect must be an Effect or None, got dict"):
+        trace.effect = {"status": "cracked"}

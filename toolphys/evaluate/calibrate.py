@@ -35,9 +35,9 @@ def calibration_trial(spec: dict) -> dict:
 
     trace = simulate(spec["task"], spec["demo"], steps=spec["steps"], material=spec["material"],
                      target=spec["target"], progress=False)
-    effect = trace.meta["effect"]
+    effect = trace.effect
     table = trace.table
-    return {"status": effect["status"], "pieces": effect["pieces"], "broken_fraction": effect["broken_fraction"],
+    return {"status": effect.status, "pieces": effect.pieces, "broken_fraction": effect.broken_fraction,
             "peak_speed": float(table["action.velocity"].max()),
             "peak_force": float(table["simulation.contact_force"].max())}
 

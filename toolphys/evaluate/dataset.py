@@ -23,8 +23,8 @@ Rows
 ----
 ``trial_id`` (the trial's key), ``task``, ``demo``, ``repeat``, ``seed``, ``material.E`` (Pa),
 ``material.nu``, ``material.rho`` (kg/m³), ``material.fracture_stretch``, ``observed_effect`` (the
-demonstration's label), ``effect`` (the task's effect rule applied to the final fragments,
-`toolphys.sim.effect.classify`), ``status`` (``ok`` or ``failed``), ``error`` (null when ok), then
+demonstration's label), ``effect`` (the status the simulator judged by the task's effect rule,
+``trace.effect``, `toolphys.sim.effect.Effect`), ``status`` (``ok`` or ``failed``), ``error`` (null when ok), then
 the per-trial features of every registry variable in the trace (`toolphys.sim.properties.
 trial_features`: the registry's names, ``name:peak`` …), in registry order. Rows are sorted by
 demonstration, then repeat.
@@ -255,27 +255,25 @@ def fragment_fractions(trace, step: int = -1) -> np.ndarray:
     return np.sort(per_fragment / per_fragment.sum())[::-1]
 
 
-def trial_row(spec: dict, trace, rule, key: str | None = None) -> dict:
+def trial_row(spec: dict, trace, key: str | None = None) -> dict:
     """The dataset row of a finished trial (see the module docstring for the columns).
 
-    ``rule`` is the task's `toolphys.sim.effect.EffectRule`, applied to the fragments' volume
-    fractions that the simulator left in ``trace.meta["effect"]["fractions"]`` (else to
-    `fragment_fractions` of the last frame). The columns ``effect.pieces``,
-    ``effect.largest_fragment`` and ``effect.broken_fraction`` come from the trace's table when
-    the simulator filled them, else from those fractions and ``meta["effect"]["broken_fraction"]``.
+    ``effect`` is the status of the trace's `toolphys.sim.effect.Effect` (``trace.effect``, judged
+    by the simulator). The columns ``effect.pieces``, ``effect.largest_fragment`` and
+    ``effect.broken_fraction`` come from the trace's table when the simulator filled them, else
+    from that `Effect`. `EvaluationError` when the trace has no effect.
     """
-    from toolphys.sim.effect import classify
     from toolphys.sim.properties import trial_features
 
-    recorded = trace.meta.get("effect", {}).get("fractions")
-    fractions = np.asarray(recorded, dtype=float) if recorded else fragment_fractions(trace)
+    effect = trace.effect
+    if effect is None:
+        raise EvaluationError("the trace has no effect: its trial was not judged by toolphys.simulate")
     features = trial_features(trace.table)
-    features.setdefault("effect.pieces", float(len(fractions)))
-    features.setdefault("effect.largest_fragment", float(fractions[0]))
-    broken = trace.meta.get("effect", {}).get("broken_fraction", 0.0)
-    features.setdefault("effect.broken_fraction", float(broken))
+    features.setdefault("effect.pieces", float(effect.pieces))
+    features.setdefault("effect.largest_fragment", effect.largest_fragment)
+    features.setdefault("effect.broken_fraction", effect.broken_fraction)
     row = _parameter_row(spec, key)
-    row.update(effect=classify(fractions, rule, broken), status="ok", error=None)
+    row.update(effect=effect.status, status="ok", error=None)
     row.update(features)
     return row
 
@@ -299,7 +297,8 @@ def simulate_trial(spec: dict, *, out: Path, demos: Path | None = None, keep_tra
 
     The trace is written to ``out/traces/KEY/`` through a temporary folder renamed into place
     (also when the simulation fails part-way, so the steps computed are kept). The task runs
-    with the spec's ``sim`` settings and ``effect_rule``; ``demos`` is the folder the spec's
+    with the spec's ``sim`` settings and its ``effect_rule`` as the task's ``[effect]`` table (so
+    the simulator judges the trial by it); ``demos`` is the folder the spec's
     demonstration file names refer to (None: shipped demonstrations). With
     ``recordings`` a folder, the trial's rerun recording is written to ``recordings/KEY.rrd``
     (`toolphys.record.trace.record_trace`).
@@ -307,12 +306,11 @@ def simulate_trial(spec: dict, *, out: Path, demos: Path | None = None, keep_tra
     from toolphys.assets import load_demo
     from toolphys.assets.task import load_task
     from toolphys.assets.types import Material
-    from toolphys.sim.effect import EffectRule
     from toolphys.sim.simulate import simulate
 
     key = trial_key(spec)
-    task = dataclasses.replace(load_task(spec["task"]), sim=dict(spec["sim"]))
-    rule = EffectRule.from_dict(spec["effect_rule"], source=f"{task.path} [effect]")
+    task = load_task(spec["task"])
+    task = dataclasses.replace(task, sim=dict(spec["sim"]), raw={**task.raw, "effect": dict(spec["effect_rule"])})
     material = Material(**spec["material"])
     final = Path(out) / TRACES_DIR / key
     staging = final.with_name(f".{key}.partial") if keep_trace else None
@@ -330,7 +328,7 @@ def simulate_trial(spec: dict, *, out: Path, demos: Path | None = None, keep_tra
         from toolphys.record.trace import record_trace
 
         record_trace(trace, Path(recordings) / f"{key}.rrd")
-    return trial_row(spec, trace, rule, key)
+    return trial_row(spec, trace, key)
 
 
 def dataset_trial(out: Path, *, demos: Path | None = None, keep_trace: bool = True,

@@ -2,11 +2,10 @@
 
 ``execute(strategy, task)`` turns the strategy's joint trajectory into the tool's pose trajectory
 (`toolphys.evaluate.strategy_motion`), simulates it against the task's target
-(`toolphys.simulate`) and classifies what happened to the target with the task's effect rule
-(`toolphys.sim.effect`) applied to the fragments' volume fractions (those the simulator's fracture
-bookkeeping recorded in ``trace.meta["effect"]``, else the connected components of the final
-mesh, `toolphys.evaluate.dataset.fragment_fractions`). Success is the task's *success effect*: ``cracked`` for a ``crack``
-rule (the walnut), ``cut`` (split in two) for a ``cut`` rule (the carrot).
+(`toolphys.simulate`) and reports what happened to the target as the simulator judged it by the
+task's effect rule (``trace.effect``, `toolphys.sim.effect.Effect`). Success is the rule's
+*success effect*: ``cracked`` for a ``crack`` rule (the walnut), ``cut`` (split in two) for a
+``cut`` rule (the carrot).
 
 Faults are data, never a crash of an experiment:
 
@@ -22,27 +21,14 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import numpy as np
+from toolphys.errors import SimulationError, ToolphysError
 
-from toolphys.errors import ToolphysError
-
-__all__ = ["Trial", "execute", "effect_rule", "success_effect", "TRIAL_STATUSES"]
+__all__ = ["Trial", "execute", "success_effect", "TRIAL_STATUSES"]
 
 #: ``ok``: simulated; ``not_executable``: the strategy was invalid; ``failed``: the simulation raised
 TRIAL_STATUSES = ("ok", "not_executable", "failed")
 
 _SUCCESS = {"crack": "cracked", "cut": "cut"}
-
-
-def effect_rule(task):
-    """The task's `EffectRule`: its ``[effect]`` table, else the defaults of the rule its effect
-    labels name (``cut`` when the labels include ``"cut"``, ``crack`` otherwise)."""
-    from toolphys.sim.effect import EffectRule
-
-    table = task.section("effect")
-    if table:
-        return EffectRule.from_dict(table, source=f"{task.path} [effect]")
-    return EffectRule(kind="cut" if "cut" in task.effects else "crack")
 
 
 def success_effect(rule) -> str:
@@ -58,7 +44,8 @@ class Trial:
     ----------
     robot, tool, affordance, functional, goal_mode : the strategy's identity.
     status : one of `TRIAL_STATUSES`.
-    effect : the effect rule's label of the final state (None unless ``status == "ok"``).
+    effect : the simulator's label of the final state (``trace.effect.status``; None unless
+        ``status == "ok"``).
     success : whether ``effect`` is the task's success effect (False unless simulated).
     pieces, largest_fragment : fragment count and the largest fragment's volume fraction.
     features : per-trial features of every registry variable in the trace
@@ -108,7 +95,7 @@ def _material_dict(material) -> dict:
 
 def execute(strategy, task, *, material=None, seed: int = 0, record=None, steps: int | None = None,
             target: str | None = None, out=None, progress: bool = False, workspace=None) -> Trial:
-    """Simulate a planned strategy on a task and classify the outcome.
+    """Simulate a planned strategy on a task; the outcome is the simulator's `Effect`.
 
     Parameters
     ----------
@@ -131,9 +118,7 @@ def execute(strategy, task, *, material=None, seed: int = 0, record=None, steps:
     """
     from toolphys.assets import load_target
     from toolphys.assets.task import Task, load_task
-    from toolphys.evaluate.dataset import fragment_fractions
     from toolphys.evaluate.strategy_motion import strategy_motion
-    from toolphys.sim.effect import classify
     from toolphys.sim.properties import trial_features
     from toolphys.sim.scene import resolve_material
     from toolphys.sim.simulate import simulate
@@ -146,7 +131,6 @@ def execute(strategy, task, *, material=None, seed: int = 0, record=None, steps:
     if not strategy.ok:
         return Trial(**identity, status="not_executable", error=f"strategy status: {strategy.status}",
                      wall_time=time.perf_counter() - start)
-    rule = effect_rule(task)
     target_asset = load_target(task.target)
     mat = resolve_material(target_asset.material, material if material is not None else task.material)
     identity["material"] = _material_dict(mat)
@@ -158,18 +142,17 @@ def execute(strategy, task, *, material=None, seed: int = 0, record=None, steps:
     except ToolphysError as exc:
         return Trial(**identity, status="failed", error=f"{type(exc).__name__}: {exc}",
                      trace_path=str(trace_path) if trace_path is not None and trace_path.exists() else None,
-                     wall_time=time.perf_counter() - start, trace=getattr(exc, "trace", None))
-    recorded = trace.meta.get("effect", {}).get("fractions")
-    fractions = np.asarray(recorded, float) if recorded else fragment_fractions(trace)
-    effect = classify(fractions, rule, trace.meta.get("effect", {}).get("broken_fraction", 0.0))
+                     wall_time=time.perf_counter() - start,
+                     trace=exc.trace if isinstance(exc, SimulationError) else None)
+    effect = trace.effect
     recording = None
     if record is not None:
         from toolphys.record.trace import record_trace
 
         recording = str(record_trace(trace, Path(record)))
     return Trial(
-        **identity, status="ok", effect=effect, success=effect == success_effect(rule),
-        pieces=int(len(fractions)), largest_fragment=float(fractions[0]), features=trial_features(trace.table),
+        **identity, status="ok", effect=effect.status, success=effect.status == success_effect(effect.rule),
+        pieces=effect.pieces, largest_fragment=effect.largest_fragment, features=trial_features(trace.table),
         trace_path=None if trace_path is None else str(trace_path), recording=recording,
         wall_time=time.perf_counter() - start, trace=trace,
     )

@@ -2,9 +2,10 @@
 chosen target and material, saved traces to reload, the variables over time, the outcome and the
 rerun recording.
 
-The outcome of a trace is the task's rule (`toolphys.sim.effect`) applied to the fragments of its
-last frame (`toolphys.evaluate.dataset.fragment_fractions`): ``pieces`` (connected components),
-``largest_fragment`` (volume fraction) and the ``effect`` label.
+The outcome of a trace is its `toolphys.sim.effect.Effect`, judged by the simulator at the end of
+the trial by the task's rule (``trace.effect``, as the dataset rows and executed strategies read
+it): ``pieces`` (connected components), ``largest_fragment`` (volume fraction) and the ``effect``
+label.
 """
 
 from __future__ import annotations
@@ -99,23 +100,30 @@ def material_choices() -> dict[str, object]:
     return {f"{name}: {m.name}": m for name in list_targets() for m in [load_material(name)]}
 
 
-def trial_outcome(trace, task) -> dict:
-    """``pieces``, ``largest_fragment`` and the task rule's ``effect`` for the trace's last frame,
-    with the ``steps`` simulated, the simulated ``duration`` (s), the ``peak_contact_force`` (N)
-    and the ``min_distance`` (m) over the trial (NaN when the trace lacks the column)."""
-    from toolphys.evaluate.dataset import fragment_fractions
-    from toolphys.evaluate.execute import effect_rule
-    from toolphys.sim.effect import classify
+def trial_outcome(trace) -> dict:
+    """What a trial did, from its trace.
 
-    task = trial_task(task)
+    Returns
+    -------
+    dict
+        ``pieces``, ``largest_fragment`` (volume fraction), ``broken_fraction`` (share of interior
+        faces broken), the ``effect`` label and the ``rule`` kind (``crack`` or ``cut``), all of
+        the trace's `Effect`; the ``steps`` simulated, the simulated ``duration`` (s), the
+        ``peak_contact_force`` (N) and the ``min_distance`` (m) over the trial (NaN when the trace
+        lacks the column).
+    """
     if trace.n_frames == 0:
         raise EvaluationError("the trace has no frame: nothing was simulated")
-    fractions = fragment_fractions(trace)
+    effect = trace.effect
+    if effect is None:
+        raise EvaluationError("the trace has no effect: its trial was not judged by toolphys.simulate")
     time = trace.table["time"].to_numpy()
     return {
-        "pieces": int(len(fractions)),
-        "largest_fragment": float(fractions[0]),
-        "effect": classify(fractions, effect_rule(task)),
+        "pieces": effect.pieces,
+        "largest_fragment": effect.largest_fragment,
+        "broken_fraction": effect.broken_fraction,
+        "effect": effect.status,
+        "rule": effect.rule.kind,
         "steps": int(trace.table.height),
         "duration": float(time[-1] - time[0]) if time.size else 0.0,
         "peak_contact_force": float(trace.table[CONTACT_FORCE].max()) if CONTACT_FORCE in trace.table.columns else float("nan"),

@@ -1,6 +1,7 @@
 """toolphys.sim: FEM + IPC simulation of a tool-use trial (DESIGN §4).
 
-``simulate(task, demo)`` runs one trial and returns a `Trace`; `Scene` and `Simulation` are the
+``simulate(task, demo)`` runs one trial and returns a `Trace`, whose ``effect`` is the trial's
+`Effect` judged by the task's `EffectRule`; `Scene` and `Simulation` are the
 lower-level pieces (build a scene from your own meshes, step it, observe it).
 """
 
@@ -15,6 +16,8 @@ from toolphys.sim.simulate import simulate
 _EXPORTS = {
     "Simulation": "toolphys.sim.simulate",
     "Trace": "toolphys.sim.trace",
+    "Effect": "toolphys.sim.effect",
+    "EffectRule": "toolphys.sim.effect",
     "Scene": "toolphys.sim.scene",
     "TargetBody": "toolphys.sim.scene",
     "build_scene": "toolphys.sim.scene",

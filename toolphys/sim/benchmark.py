@@ -141,7 +141,7 @@ def _observer_cost(scene, tool, demo, out: Path, bare_cpu: float) -> dict:
     observers = sum(spent.values())
     return {
         "with_fracture_cpu_time_per_trial_s": round(cpu, 2),
-        "with_fracture_pieces": int(trace.meta.get("effect", {}).get("pieces", trace.table["effect.pieces"][-1])),
+        "with_fracture_pieces": int(trace.table["effect.pieces"][-1]),
         **{f"observer_{name}_cpu_s": round(value, 2) for name, value in spent.items()},
         "fracture_and_properties_overhead_pct": round(100.0 * observers / bare_cpu, 1),
         "whole_trial_difference_pct": round(100.0 * (cpu - bare_cpu) / bare_cpu, 1),

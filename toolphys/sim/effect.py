@@ -15,17 +15,22 @@ ours is a rule on the fragments, with thresholds from the task TOML's ``[effect]
   the carrot is ``cut`` when, among the remaining pieces (volume ``P``), the two largest
   ``f₁ ≥ f₂`` satisfy ``f₂ ≥ min_piece`` and ``f₁ + f₂ ≥ min_two_largest · P`` (split in two,
   not into three or more pieces); ``uncut`` otherwise (one piece, or everything crumbled).
+
+The simulator judges a trial once, at its end (`toolphys.simulate`), and keeps the judgement on
+the trace as an `Effect` (``trace.effect``); everything downstream (dataset rows, executed
+strategies, the trial explorer) reads that value rather than applying the rule again.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 
-from toolphys.errors import ConfigError
+from toolphys.errors import ConfigError, SimulationError
 
-__all__ = ["EffectRule", "classify", "effect_rule", "STATUSES"]
+__all__ = ["Effect", "EffectRule", "classify", "effect_rule", "STATUSES"]
 
 STATUSES = {"crack": ("uncracked", "cracked", "smashed"), "cut": ("uncut", "cut")}
 
@@ -85,6 +90,81 @@ def classify(fractions, rule: EffectRule, broken_fraction: float = 0.0) -> str:
     if large == 1 and broken_fraction < rule.crack_onset:
         return "uncracked"
     return "cracked"
+
+
+@dataclass(frozen=True)
+class Effect:
+    """What a trial did to its target, as judged by the task's rule at the end of the trial.
+
+    Build one with `Effect.judge`; the simulator does, once per trial, and keeps it on the
+    `toolphys.sim.Trace` (``trace.effect``, saved with the trace by `to_dict`).
+
+    Attributes
+    ----------
+    fractions : tuple of float
+        Volume fractions of the target's fragments (dimensionless, summing to 1), largest first
+        (any order is accepted and sorted).
+    broken_fraction : float
+        Share of the target's interior faces that broke (dimensionless, in [0, 1]).
+    status : str
+        The rule's label, one of ``rule.statuses`` (``uncracked``, ``cracked``, ``smashed``;
+        ``uncut``, ``cut``).
+    rule : EffectRule
+        The rule that judged the trial.
+    """
+
+    fractions: tuple[float, ...]
+    broken_fraction: float
+    status: str
+    rule: EffectRule
+
+    def __post_init__(self):
+        fractions = tuple(sorted((float(f) for f in self.fractions), reverse=True))
+        if not fractions or fractions[-1] < 0.0 or abs(sum(fractions) - 1.0) > 1e-6:
+            raise SimulationError(f"effect: fragment fractions must be non-negative and sum to 1, got {list(fractions)}")
+        if not 0.0 <= self.broken_fraction <= 1.0:
+            raise SimulationError(f"effect: broken_fraction must lie in [0, 1], got {self.broken_fraction}")
+        if self.status not in self.rule.statuses:
+            raise SimulationError(
+                f"effect: status '{self.status}' is not one of the {self.rule.kind} rule's {list(self.rule.statuses)}"
+            )
+        object.__setattr__(self, "fractions", fractions)
+        object.__setattr__(self, "broken_fraction", float(self.broken_fraction))
+
+    @classmethod
+    def judge(cls, fractions, rule: EffectRule, broken_fraction: float = 0.0) -> Effect:
+        """The effect of a trial by ``rule`` (`classify`) from its fragments' volume fractions
+        (dimensionless, any order, summing to 1) and the share of its interior faces that broke."""
+        return cls(tuple(fractions), float(broken_fraction), classify(fractions, rule, broken_fraction), rule)
+
+    @property
+    def pieces(self) -> int:
+        """Number of fragments (connected components of the target), crumbs included."""
+        return len(self.fractions)
+
+    @property
+    def largest_fragment(self) -> float:
+        """Volume fraction of the largest fragment (dimensionless)."""
+        return self.fractions[0]
+
+    def to_dict(self) -> dict:
+        """JSON-ready ``pieces``, ``fractions``, ``broken_fraction``, ``status`` and ``rule``."""
+        return {"pieces": self.pieces, "fractions": list(self.fractions), "broken_fraction": self.broken_fraction,
+                "status": self.status, "rule": dataclasses.asdict(self.rule)}
+
+    @classmethod
+    def from_dict(cls, data: dict) -> Effect:
+        """The effect `to_dict` wrote, also as older traces held it in ``meta["effect"]`` (without
+        ``broken_fraction``: 0; a rule without the thresholds added since: their defaults). The
+        status is read, not judged again."""
+        missing = [key for key in ("fractions", "status", "rule") if key not in data]
+        if missing:
+            raise SimulationError(f"effect: missing field(s) {missing}; has {sorted(data)}")
+        effect = cls(tuple(data["fractions"]), float(data.get("broken_fraction", 0.0)), str(data["status"]),
+                     EffectRule.from_dict(dict(data["rule"]), source="effect rule"))
+        if data.get("pieces", effect.pieces) != effect.pieces:
+            raise SimulationError(f"effect: pieces {data['pieces']} but {effect.pieces} fragment fractions")
+        return effect
 
 
 def effect_rule(task) -> EffectRule:

@@ -54,7 +54,7 @@ from toolphys.kernels.barrier import barrier_first_derivative
 from toolphys.kernels.elasticity import elastic_energy, elastic_gradient, elastic_gradient_hessian
 from toolphys.sim.barrier_stiffness import initial_barrier_stiffness, update_barrier_stiffness
 from toolphys.sim.collision import BarrierContact, CollisionMesh
-from toolphys.sim.effect import classify, effect_rule
+from toolphys.sim.effect import Effect, effect_rule
 from toolphys.sim.fracture_observer import FractureObserver
 from toolphys.sim.newton import SPDSolver, minimize
 from toolphys.sim.property_observer import PropertyObserver
@@ -562,8 +562,8 @@ class Simulation:
     def run(self, steps: int | None = None, *, progress: bool = False, out=None) -> Trace:
         """Run ``steps`` steps (default: the settings'); returns the trace.
 
-        A failing step raises `SimulationError` naming the step and time, with the trace so far
-        attached as ``exc.trace`` (and saved to ``out`` when given).
+        A failing step raises `SimulationError` naming the step and time, whose ``trace`` is the
+        trace so far (also saved to ``out`` when given).
         """
         from tqdm import tqdm
 
@@ -574,8 +574,8 @@ class Simulation:
                 try:
                     self.step()
                 except SimulationError as exc:
-                    error = SimulationError(f"step {self.step_index + 1} (t = {self.time + self.settings.dt:.4f} s): {exc}")
-                    error.trace = self.trace
+                    error = SimulationError(f"step {self.step_index + 1} (t = {self.time + self.settings.dt:.4f} s): {exc}",
+                                            trace=self.trace)
                     if out is not None:
                         self.trace.meta["error"] = str(error)
                         self.trace.save(out)
@@ -641,9 +641,10 @@ def simulate(
 
     Returns
     -------
-    Trace, whose ``meta["effect"]`` holds the final ``pieces``, ``fractions`` (fragment volume
-    fractions, largest first), ``broken_fraction`` (share of interior faces broken) and
-    ``status`` by the task's rule (`toolphys.sim.effect`).
+    Trace, whose ``effect`` is the trial's `Effect`: the final fragments' volume fractions, the
+    share of interior faces broken and the status by the task's rule (`toolphys.sim.effect`).
+    A failing step raises `SimulationError` whose ``trace`` (judged the same way) ends at the
+    last completed step.
     """
     from toolphys.assets import load_demo, load_target, load_tool
     from toolphys.assets.task import Task, load_task
@@ -675,8 +676,6 @@ def simulate(
         model = fracture_observer.model if fracture_observer is not None else None
         fractions = model.fragment_volume_fractions() if model is not None else np.ones(1)
         broken = model.broken_fraction if model is not None else 0.0
-        sim.trace.meta["effect"] = {"pieces": int(len(fractions)), "fractions": fractions.tolist(),
-                                    "broken_fraction": broken, "status": classify(fractions, rule, broken),
-                                    "rule": vars(rule).copy()}
+        sim.trace.effect = Effect.judge(fractions, rule, broken)
         if out is not None:
             sim.trace.save(out)

@@ -7,7 +7,9 @@ refers to one of the registered topologies (tets + surface over that frame's ver
 On disk (`Trace.save(folder)`): ``table.parquet`` (the per-step table), ``frames.npz`` (target
 positions of every frame concatenated with offsets, the topologies concatenated with offsets,
 the tool's affine DOF per frame, the tool's rest mesh, the per-vertex fields of every frame as
-``field.<name>`` with offsets and a presence mask), ``meta.json`` (metadata and events).
+``field.<name>`` with offsets and a presence mask), ``meta.json`` (metadata, events and the
+`Effect`, ``{"meta": …, "events": […], "effect": {…} or null}``; traces written before the effect
+had its own entry hold it as ``meta["effect"]``, and load the same).
 """
 
 from __future__ import annotations
@@ -18,8 +20,9 @@ from pathlib import Path
 import numpy as np
 import polars as pl
 
-from toolphys.errors import SimulationError
+from toolphys.errors import SimulationError, ToolphysError
 from toolphys.kernels.affine_body import affine_vertex_positions
+from toolphys.sim.effect import Effect
 
 __all__ = ["Trace"]
 
@@ -48,10 +51,13 @@ class Trace:
     rows : list of per-frame dicts (the ``table``'s rows).  meta : JSON-able metadata (task,
     demonstration, settings, material).  events : JSON-able dicts (e.g. fracture events, each
     with its ``step``).  tool_rest, tool_faces : the tool's rest surface (tool frame, m) or None.
+    effect : the trial's `Effect`, judged by the simulator at the end of the trial (None until
+    then, and for a trace not made by `toolphys.simulate`).
     """
 
-    def __init__(self, meta: dict | None = None, tool_rest=None, tool_faces=None):
+    def __init__(self, meta: dict | None = None, tool_rest=None, tool_faces=None, effect: Effect | None = None):
         self.meta = dict(meta or {})
+        self.effect = effect
         self.events: list[dict] = []
         self.rows: list[dict] = []
         self.tool_rest = None if tool_rest is None else np.asarray(tool_rest, dtype=np.float64)
@@ -97,6 +103,17 @@ class Trace:
         self._frame_topology.append(int(topology))
         self._tool_q.append(np.zeros(12) if tool_q is None else np.array(tool_q, dtype=np.float64))
         self._table = None
+
+    @property
+    def effect(self) -> Effect | None:
+        """The trial's `Effect` (pieces, fragment fractions, broken fraction, status, rule), or None."""
+        return self._effect
+
+    @effect.setter
+    def effect(self, value: Effect | None) -> None:
+        if value is not None and not isinstance(value, Effect):
+            raise SimulationError(f"trace: effect must be an Effect or None, got {type(value).__name__}")
+        self._effect = value
 
     # -- reading -----------------------------------------------------------------------------
     @property
@@ -182,7 +199,9 @@ class Trace:
             arrays[f"field.{name}.offsets"] = offsets
             arrays[f"field.{name}.present"] = present
         np.savez_compressed(folder / _FRAMES, **arrays)
-        (folder / _META).write_text(json.dumps({"meta": self.meta, "events": self.events}, indent=2, default=_json))
+        effect = None if self.effect is None else self.effect.to_dict()
+        info = {"meta": self.meta, "events": self.events, "effect": effect}
+        (folder / _META).write_text(json.dumps(info, indent=2, default=_json))
         return folder
 
     @classmethod
@@ -210,7 +229,13 @@ class Trace:
         missing = [k for k in required if k not in arrays]
         if missing:
             raise SimulationError(f"trace frames {folder / _FRAMES} lack arrays {missing}")
-        trace = cls(info.get("meta", {}), arrays.get("tool_rest"), arrays.get("tool_faces"))
+        meta = info.get("meta", {})
+        effect = info["effect"] if "effect" in info else meta.pop("effect", None)  # older traces: in meta
+        try:
+            effect = None if effect is None else Effect.from_dict(effect)
+        except ToolphysError as exc:
+            raise SimulationError(f"trace metadata {folder / _META}: {exc}") from exc
+        trace = cls(meta, arrays.get("tool_rest"), arrays.get("tool_faces"), effect)
         trace.events = list(info.get("events", []))
         trace._tets = _split(arrays["tets"], arrays["tet_offsets"])
         trace._surfaces = _split(arrays["surfaces"], arrays["surface_offsets"])

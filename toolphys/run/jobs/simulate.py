@@ -29,7 +29,7 @@ def run(args) -> int:
         trace = simulate(args.task, args.demo, steps=args.steps, dt=args.dt, progress=not args.no_progress, out=out,
                          target=args.target)
     except SimulationError as exc:
-        if getattr(exc, "trace", None) is not None:
+        if exc.trace is not None:
             print(f"the trace up to the failing step is in {out}")
         raise
     table = trace.table
@@ -43,9 +43,9 @@ def run(args) -> int:
     print(f"peak contact force on the target {table['simulation.contact_force'].max():.3f} N, "
           f"peak elastic energy {table['simulation.energy.elastic'].max():.4g} J, "
           f"min distance {table['min_distance'].min():.3e} m")
-    effect = trace.meta["effect"]
-    print(f"effect: {effect['pieces']} piece(s), largest {effect['fractions'][0]:.1%} of the volume, "
-          f"status {effect['status']}")
+    effect = trace.effect
+    print(f"effect: {effect.pieces} piece(s), largest {effect.largest_fragment:.1%} of the volume, "
+          f"{effect.broken_fraction:.1%} of the faces broken, status {effect.status}")
     print(f"wrote {out}")
     if args.record:
         from toolphys.record.trace import record_trace
