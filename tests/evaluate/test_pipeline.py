@@ -23,34 +23,42 @@ def run(tmp_path_factory):
 
 
 def test_every_output_exists_and_loads(run):
+    """At this size the outcome is fixed, and asserted: the first two demonstrations are fast
+    strikes (3.2 and 4.0 m/s) that people saw smash the walnut, and the simulation agrees (30 steps
+    on the coarse walnut), so no trial cracked it, there is no effect to learn and the pipeline
+    plans for its default strike (2.5 m/s straight down, inside the label rule's cracking band);
+    a UR5 delivers it with the hammer's face held by the handle, from either side, and the executed
+    strike cracks the walnut. Learning from cracked trials is tested on the shipped dataset
+    (tests/evaluate/test_shipped_datasets.py)."""
     from toolphys.record import read_recording
     from toolphys.sim.trace import Trace
 
     out, result, lines = run
     files = result.files
-    for key in ("dataset", "goal", "strategies", "summary"):
-        assert files[key] and Path(files[key]).is_file(), key
+    for key in ("dataset", "goal", "strategies", "summary", "best", "trial_trace"):
+        assert files[key] and Path(files[key]).exists(), key
     frame = load_dataset(out / "run" / "dataset", lazy=False)
     assert frame.height == SMALL.demos and set(frame["status"]) == {"ok"}
+    assert set(frame["effect"]) == set(frame["observed_effect"]) == {"smashed"}
     goal = GoalSpec.load(files["goal"])
-    assert goal.to_dict() == result.goal.to_dict() and goal.speed > 0
+    assert goal.to_dict() == result.goal.to_dict()
+    assert goal.v_tool == pytest.approx([0.0, 0.0, -2.5])
     summary = json.loads((out / "run" / "summary.json").read_text())
     assert summary["trials"] == {"simulated": 2, "failed": 0, "total": 2, "skipped": 0}
-    assert summary["goal_source"] == "learned" or summary["goal_source"].startswith("default strike goal")
+    assert summary["goal_source"].startswith("default strike goal (2.5 m/s down): learning failed")
+    assert result.prg is None
     # 2 parts (the handle band p3 and the face p6), one roll: p3 → p6 from both sides of the handle, p6 → p3
     assert summary["plans"]["searched"] == result.plans.height == 3
+    valid = result.plans.filter(result.plans["status"] == "ok")
+    assert sorted(zip(valid["affordance"], valid["functional"], strict=True)) == [("p3", "p6"), ("p3_back", "p6")]
     best = result.plans.row(0, named=True)
-    if best["status"] == "ok":
-        strategy = Strategy.load(files["best"])
-        assert strategy.affordance == best["affordance"] and strategy.functional == best["functional"]
-        assert result.trial.status in ("ok", "failed")
-        if result.trial.status == "ok":
-            trace = Trace.load(files["trial_trace"])
-            assert trace.n_frames == SMALL.steps + 1
-            assert read_recording(files["trial_recording"]) and read_recording(files["plan_recording"])
-    else:
-        assert result.trial.status == "not_executable"
-    assert len(lines) == 4 + (len(result.prg.expressions) if result.prg is not None else 0)
+    strategy = Strategy.load(files["best"])
+    assert (strategy.affordance, strategy.functional) == (best["affordance"], best["functional"])
+    assert result.trial.status == "ok" and result.trial.effect == "cracked" and result.trial.success
+    trace = Trace.load(files["trial_trace"])
+    assert trace.n_frames == SMALL.steps + 1 and trace.effect.status == "cracked"
+    assert read_recording(files["trial_recording"]) and read_recording(files["plan_recording"])
+    assert len(lines) == 4
     assert lines[0].startswith("[1/4] simulated 2 of 2") and lines[-1].startswith("[4/4] executed")
 
 

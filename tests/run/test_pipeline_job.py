@@ -17,7 +17,7 @@ def test_pipeline_job_runs_small_and_prints_where_everything_is(tmp_path):
                 "--executor", "serial", "--quiet", "--out", str(out), cwd=tmp_path)
     assert done.returncode == 0, done.stderr[-3000:]
     text = done.stdout
-    assert "[1/4] simulated 1 of 1" in text and "[4/4] executed" in text
+    assert "[1/4] simulated 1 of 1" in text and "[4/4] executed the best strategy: ok, effect " in text
     assert "goal (" in text and "pipeline finished in" in text
     for name in ("dataset", "goal", "strategies", "summary"):
         assert f"  {name}" in text
