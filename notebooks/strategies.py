@@ -21,7 +21,7 @@ def _():
         strike_goal,
         trajectory_figure,
     )
-    from toolphys.plan.search import strategy_combinations
+    from toolphys.plan.strategy_search import strategy_combinations
     from toolphys.record.strategy_view import link_hulls, scene_figure
 
     RUNS = Path("runs")

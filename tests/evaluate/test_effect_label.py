@@ -10,7 +10,7 @@ from tests.evaluate.dataset_trials import BREAKS_BELOW, specs, synthetic_trace
 from toolphys.assets import load_task
 from toolphys.errors import EvaluationError
 from toolphys.evaluate.dataset import trial_row
-from toolphys.evaluate.execute import execute
+from toolphys.evaluate.execution import execute
 from toolphys.evaluate.explore import trial_outcome
 from toolphys.sim import Trace
 from toolphys.sim.effect import effect_rule
@@ -31,9 +31,9 @@ def cracked_in_one_piece():
 
 def _executed(trace, monkeypatch):
     """`execute` of a stand-in strategy whose simulation returns ``trace``."""
-    monkeypatch.setattr(importlib.import_module("toolphys.evaluate.strategy_motion"), "strategy_motion",
+    monkeypatch.setattr(importlib.import_module("toolphys.evaluate.tool_motion"), "strategy_motion",
                         lambda strategy, **_: SimpleNamespace(meta={"strike_speed": 2.5}))
-    monkeypatch.setattr(importlib.import_module("toolphys.sim.simulate"), "simulate", lambda task, demo, **_: trace)
+    monkeypatch.setattr(importlib.import_module("toolphys.sim.simulation"), "simulate", lambda task, demo, **_: trace)
     strategy = SimpleNamespace(robot="ur5", tool="hammer", affordance="p2", functional="p6", goal_mode="in_ocp",
                                ok=True, status="ok")
     return execute(strategy, "walnut", target="walnut_coarse")

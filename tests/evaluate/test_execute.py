@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from toolphys import EvaluationError, load_robot, load_target, load_tool
-from toolphys.evaluate.execute import Trial, execute, success_effect
-from toolphys.evaluate.strategy_motion import (
+from toolphys.evaluate.execution import Trial, execute, success_effect
+from toolphys.evaluate.tool_motion import (
     follow_through_profile,
     hermite_joint_path,
     strategy_motion,

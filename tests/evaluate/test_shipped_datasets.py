@@ -34,7 +34,7 @@ def test_a_shipped_dataset_holds_every_demonstration_with_every_variable(task):
         if blade or not v.blade_only:
             assert v.name in frame.columns, v.name
     assert set(frame["effect"]) <= set(spec.effects) and set(frame["observed_effect"]) == set(spec.effects)
-    material = spec.material or load_target(spec.target).material  # what simulate uses (toolphys.sim.simulate)
+    material = spec.material or load_target(spec.target).material  # what simulate uses (toolphys.sim.simulation)
     assert set(frame["material.E"]) == {material.E}
     assert set(frame["material.fracture_stretch"]) == {material.fracture_stretch}
     manifest = json.loads((shipped_datasets()[task] / "dataset.json").read_text())

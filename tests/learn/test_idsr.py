@@ -3,8 +3,8 @@ import polars as pl
 import pytest
 
 from toolphys.errors import LearnError
-from toolphys.learn.idsr import idsr
-from toolphys.learn.plain_regression import compare_with_idsr, plain_regression
+from toolphys.learn.iterative_deepening import idsr
+from toolphys.learn.plain_symbolic_regression import compare_with_idsr, plain_regression
 from toolphys.learn.prg import PRG
 from toolphys.learn.prg_plot import draw_prg, edge_widths
 from toolphys.learn.recovery import affine_constants
@@ -136,7 +136,7 @@ def test_deepening_stops_where_the_rows_cannot_support_the_deeper_domain(data, s
 
 
 def test_dataset_columns_follow_the_documented_rules(data):
-    from toolphys.learn.idsr import variable_frame
+    from toolphys.learn.iterative_deepening import variable_frame
 
     frame = data.with_columns(
         pl.lit("cracked").alias("effect"),
@@ -164,7 +164,7 @@ def test_without_a_vote_winner_the_prg_goes_down_through_the_laws_strong_variabl
 
     from toolphys.learn.contribution import variance_drops
 
-    module = importlib.import_module("toolphys.learn.idsr")  # the package re-exports the function under this name
+    module = importlib.import_module("toolphys.learn.iterative_deepening")  # the package re-exports the function under this name
 
     real_deepen = module.deepen
 

@@ -97,7 +97,7 @@ LEARN_MODULES = sorted(LEARN.rglob("*.py"))
 
 def test_every_learn_module_is_scanned():
     names = {_module_name(p) for p in LEARN_MODULES}
-    assert {"toolphys.learn", "toolphys.learn.idsr", "toolphys.learn.explore", "toolphys.learn.goal_sampler"} <= names
+    assert {"toolphys.learn", "toolphys.learn.iterative_deepening", "toolphys.learn.explore", "toolphys.learn.goal_sampler"} <= names
 
 
 @pytest.mark.parametrize("path", LEARN_MODULES, ids=_module_name)

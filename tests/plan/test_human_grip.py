@@ -12,7 +12,7 @@ import pytest
 
 from toolphys.assets import load_tool
 from toolphys.assets.robots import load_robot
-from toolphys.plan.search import DEFAULT_ROLLS
+from toolphys.plan.strategy_search import DEFAULT_ROLLS
 from toolphys.plan.vkc import build_vkc
 
 FINGERS, PALM, THUMB = np.array([0.0, 0.0, -1.0]), np.array([1.0, 0.0, 0.0]), np.array([0.0, -1.0, 0.0])

@@ -25,8 +25,8 @@ import pytest
 from tests.plan.rollout import aba_rollout
 from toolphys.assets import load_robot, load_target, load_tool
 from toolphys.evaluate.experiments.settings import strike_goal
-from toolphys.plan.search import search
-from toolphys.plan.solve import limit_violations
+from toolphys.plan.planner import limit_violations
+from toolphys.plan.strategy_search import search
 
 KNOTS = 12
 

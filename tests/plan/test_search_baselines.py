@@ -7,7 +7,7 @@ from toolphys.assets.types import Demonstration
 from toolphys.goal import GoalSpec
 from toolphys.plan import Planner, search
 from toolphys.plan.baselines import kinematic_planner, mimic_human, retime
-from toolphys.plan.solve import limit_violations
+from toolphys.plan.planner import limit_violations
 from toolphys.plan.vkc import build_vkc
 
 KNOTS = 10
@@ -122,7 +122,7 @@ def test_mimic_tracks_a_demonstration_within_limits(ur5, hammer, planner, goal):
 
 def test_the_search_grasps_every_handle_band_from_both_sides():
     from toolphys.assets import load_tool
-    from toolphys.plan.search import grasp_candidates, strategy_combinations
+    from toolphys.plan.strategy_search import grasp_candidates, strategy_combinations
 
     hammer = load_tool("hammer")
     assert grasp_candidates(hammer, ["p0", "p6", "p3"]) == ["p0", "p0_back", "p6", "p3", "p3_back"]

@@ -8,7 +8,7 @@ from tests.plan.rollout import aba_rollout
 from toolphys.assets.robots import load_robot
 from toolphys.goal import GoalSpec
 from toolphys.plan import Planner, Strategy
-from toolphys.plan.solve import limit_violations
+from toolphys.plan.planner import limit_violations
 
 KNOTS = 12
 

@@ -25,7 +25,7 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from toolphys.assets import load_demo, load_target, load_tool
-from toolphys.sim.simulate import simulate
+from toolphys.sim.simulation import simulate
 
 DEMO = "carrot-011"
 STEPS = 60  # contact at step 20 (the task's 20 ms lead time); the upright split is complete at step 40

@@ -9,7 +9,7 @@ from toolphys.assets.task import load_task
 from toolphys.errors import AssetError, ConfigError, SimulationError
 from toolphys.sim.scene import build_scene
 from toolphys.sim.settings import SimSettings
-from toolphys.sim.simulate import Simulation
+from toolphys.sim.simulation import Simulation
 from toolphys.sim.trace import Trace
 
 

@@ -5,7 +5,7 @@ import numpy as np
 import toolphys
 from toolphys.sim.scene import build_scene
 from toolphys.sim.settings import SimSettings
-from toolphys.sim.simulate import Simulation
+from toolphys.sim.simulation import Simulation
 
 
 def test_hammer_strike_at_5_m_s_stays_intersection_free(build):

@@ -6,7 +6,7 @@ import pytest
 from toolphys.sim.affine_tool import AffineTool, pose_to_q
 from toolphys.sim.scene import Scene, TargetBody, build_scene
 from toolphys.sim.settings import SimSettings
-from toolphys.sim.simulate import Simulation
+from toolphys.sim.simulation import Simulation
 
 G = 9.81
 

@@ -5,7 +5,7 @@ import numpy as np
 
 from toolphys.sim.scene import build_scene
 from toolphys.sim.settings import SimSettings
-from toolphys.sim.simulate import Simulation, _StepPotential
+from toolphys.sim.simulation import Simulation, _StepPotential
 
 
 def test_step_potential_gradient_and_hessian(build):

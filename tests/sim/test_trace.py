@@ -10,7 +10,7 @@ from toolphys.errors import SimulationError
 from toolphys.sim.effect import Effect, EffectRule
 from toolphys.sim.scene import build_scene
 from toolphys.sim.settings import SimSettings
-from toolphys.sim.simulate import Simulation
+from toolphys.sim.simulation import Simulation
 from toolphys.sim.trace import Trace
 
 

@@ -23,14 +23,12 @@ _EXPORTS = {
     "run_pipeline": "toolphys.evaluate.pipeline",
     "render_report": "toolphys.evaluate.report",
     "write_report": "toolphys.evaluate.report",
+    "Trial": "toolphys.evaluate.execution",
+    "execute": "toolphys.evaluate.execution",
+    "strategy_motion": "toolphys.evaluate.tool_motion",
 }
 
-# bound eagerly: these functions share their module's name, which the import system would
-# otherwise bind on the package once the module is imported (both modules import only numpy)
-from toolphys.evaluate.execute import Trial, execute  # noqa: E402
-from toolphys.evaluate.strategy_motion import strategy_motion  # noqa: E402
-
-__all__ = [*_EXPORTS, "Trial", "execute", "strategy_motion"]
+__all__ = list(_EXPORTS)
 
 
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, tuple(__all__))

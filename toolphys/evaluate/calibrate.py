@@ -31,7 +31,7 @@ __all__ = ["CalibrationResult", "calibrate", "calibration_trial", "write_materia
 
 def calibration_trial(spec: dict) -> dict:
     """Simulate one demonstration with one material; its status and strike figures."""
-    from toolphys.sim.simulate import simulate
+    from toolphys.sim.simulation import simulate
 
     trace = simulate(spec["task"], spec["demo"], steps=spec["steps"], material=spec["material"],
                      target=spec["target"], progress=False)

@@ -306,7 +306,7 @@ def simulate_trial(spec: dict, *, out: Path, demos: Path | None = None, keep_tra
     from toolphys.assets import load_demo
     from toolphys.assets.task import load_task
     from toolphys.assets.types import Material
-    from toolphys.sim.simulate import simulate
+    from toolphys.sim.simulation import simulate
 
     key = trial_key(spec)
     task = load_task(spec["task"])

@@ -74,7 +74,7 @@ def run_trial(task, demo, *, target: str | None = "walnut_coarse", steps: int = 
     -------
     Trace
     """
-    from toolphys.sim.simulate import simulate
+    from toolphys.sim.simulation import simulate
 
     if steps < 1:
         raise EvaluationError(f"a trial needs at least 1 step, got {steps}")

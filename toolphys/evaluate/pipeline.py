@@ -4,7 +4,7 @@
 
 1. **simulate** the first ``demos`` shipped walnut demonstrations (the resumable dataset batch,
    `toolphys.evaluate.dataset`) on the ``target`` mesh for ``steps`` steps → ``dataset.parquet``;
-2. **learn** the PRG of the ``effect`` variable by IDSR (`toolphys.learn.idsr`) and sample the
+2. **learn** the PRG of the ``effect`` variable by IDSR (`toolphys.learn.iterative_deepening`) and sample the
    goal of a cracked walnut from it (`toolphys.learn.GoalSampler`; the desired effect is the
    median of that variable over the trials whose status is ``cracked``): ``v_tool`` and
    ``d_tool`` at the walnut's top centre in the robot's world (the mean of ``samples`` draws).
@@ -13,8 +13,8 @@
    without falling apart, so ``effect.pieces`` is 1 in most cracked trials (37 of 40 trials on
    the coarse walnut) and carries little to learn from. ``simulation.broken_faces`` is left out
    of the inputs: it is the same count in other units, a tautology rather than a cause;
-3. **plan** every strategy of the tool for the robot (`toolphys.plan.search`) → ranked table;
-4. **execute** the best strategy in the simulator (`toolphys.evaluate.execute`) with a rerun
+3. **plan** every strategy of the tool for the robot (`toolphys.plan.strategy_search`) → ranked table;
+4. **execute** the best strategy in the simulator (`toolphys.evaluate.execution`) with a rerun
    recording of the trial, and write ``summary.json``.
 
 When learning cannot give a goal (too few trials, no variable explains the effect, the
@@ -136,7 +136,7 @@ def run_pipeline(out, settings: PipelineSettings | None = None, *, executor: str
     from toolphys.errors import ToolphysError
     from toolphys.evaluate.batch import run_batch
     from toolphys.evaluate.dataset import dataset_specs, dataset_trial, load_dataset, write_dataset
-    from toolphys.evaluate.execute import execute
+    from toolphys.evaluate.execution import execute
     from toolphys.evaluate.experiments.settings import candidate_parts, strike_goal
     from toolphys.parallel import make_executor
     from toolphys.plan import build_vkc, search

@@ -13,9 +13,9 @@ from toolphys.learn.formulas import LAWS, QUICK_LAWS, Law
 from toolphys.learn.gmm import GaussianMixture, fit_mixture
 from toolphys.learn.goal_sampler import GoalSampler
 from toolphys.learn.hierarchy import LEVELS, Hierarchy, split_name
-from toolphys.learn.idsr import deepen, idsr
+from toolphys.learn.iterative_deepening import deepen, idsr
 from toolphys.learn.model_selection import select_law
-from toolphys.learn.plain_regression import compare_with_idsr, plain_regression
+from toolphys.learn.plain_symbolic_regression import compare_with_idsr, plain_regression
 from toolphys.learn.prg import PRG, Edge
 from toolphys.learn.prg_plot import draw_prg
 from toolphys.learn.recovery import is_exact_recovery

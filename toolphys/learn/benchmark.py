@@ -25,7 +25,7 @@ import numpy as np
 from toolphys.learn.engine import OperonEngine
 from toolphys.learn.fitting import fit_expression
 from toolphys.learn.formulas import LAWS, QUICK_LAWS
-from toolphys.learn.plain_regression import compare_with_idsr
+from toolphys.learn.plain_symbolic_regression import compare_with_idsr
 from toolphys.learn.recovery import is_exact_recovery
 from toolphys.learn.synthetic import planted_dataset
 
@@ -43,7 +43,7 @@ def walnut_figures(path: Path = WALNUT_DATASET, *, n_seeds: int = 3) -> dict:
         return {}
     import polars as pl
 
-    from toolphys.learn.idsr import idsr
+    from toolphys.learn.iterative_deepening import idsr
 
     frame = pl.read_parquet(path)
     start = time.perf_counter()

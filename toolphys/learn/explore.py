@@ -21,8 +21,8 @@ import polars as pl
 from toolphys.errors import LearnError
 from toolphys.learn.engine import OperonEngine
 from toolphys.learn.hierarchy import Hierarchy, level_of
-from toolphys.learn.idsr import idsr, variable_frame
-from toolphys.learn.plain_regression import plain_regression
+from toolphys.learn.iterative_deepening import idsr, variable_frame
+from toolphys.learn.plain_symbolic_regression import plain_regression
 from toolphys.learn.prg import PRG
 from toolphys.learn.prg_plot import draw_prg
 from toolphys.learn.synthetic import planted_dataset
@@ -61,7 +61,7 @@ _DATASET_FILE = "dataset.parquet"
 
 def search_engine(budget: str = "fast") -> OperonEngine:
     """The `OperonEngine` of a named budget (`BUDGETS`); the wall-clock cap of a search is the
-    ``max_time`` given to `toolphys.learn.idsr` / `fit_expression`."""
+    ``max_time`` given to `toolphys.learn.iterative_deepening` / `fit_expression`."""
     if budget not in BUDGETS:
         raise LearnError(f"unknown search budget '{budget}'; valid budgets: {list(BUDGETS)}")
     return OperonEngine(**BUDGETS[budget])
@@ -179,13 +179,13 @@ def hierarchy_outline(frame: pl.DataFrame) -> str:
 
 
 def learning_frame(dataset, target: str = "effect.pieces") -> pl.DataFrame:
-    """The columns IDSR learns from (`toolphys.learn.idsr.variable_frame`): the canonical variable
+    """The columns IDSR learns from (`toolphys.learn.iterative_deepening.variable_frame`): the canonical variable
     columns (no ``:feature`` suffix) of the trials whose status is ok, constant ones dropped."""
     return variable_frame(dataset, target, drop_constant=True)[0]
 
 
 def timed_idsr(frame: pl.DataFrame, target: str = "effect.pieces", **options) -> tuple[PRG, float]:
-    """`toolphys.learn.idsr` on ``frame`` (constant columns dropped, ``options`` passed on) and
+    """`toolphys.learn.iterative_deepening` on ``frame`` (constant columns dropped, ``options`` passed on) and
     its wall time (s)."""
     start = time.perf_counter()
     prg = idsr(frame, target, drop_constant=True, **options)
@@ -256,7 +256,7 @@ def plain_comparison(
     engine: OperonEngine | None = None,
 ) -> pl.DataFrame:
     """IDSR against plain symbolic regression (one search over every Simulation and Action
-    variable, `toolphys.learn.plain_regression`) on the same data and budget, run here.
+    variable, `toolphys.learn.plain_symbolic_regression`) on the same data and budget, run here.
 
     One row per method: wall ``seconds``, ``searches`` run, the largest ``domain_size`` offered to
     a search, the ``variables`` on the effect's law, and that law with its ``nmse``.

@@ -1,7 +1,7 @@
 """The rows a symbolic-regression search leaves out, stratified by the target's value.
 
 IDSR judges whether a variable is used on rows the search did not fit
-(:mod:`toolphys.learn.idsr`). A plain random hold-out of a target that is mostly one value
+(:mod:`toolphys.learn.iterative_deepening`). A plain random hold-out of a target that is mostly one value
 (40 walnut trials, 37 of them in one piece) is often constant, and no explained variance can be
 measured on a constant target. The hold-out is therefore **stratified**:
 

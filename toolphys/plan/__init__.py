@@ -4,9 +4,6 @@ and baselines. Names are resolved lazily so that importing the package does not 
 
 from __future__ import annotations
 
-import sys
-import types
-
 from toolphys.lazy import lazy_exports
 
 _EXPORTS = {
@@ -25,32 +22,18 @@ _EXPORTS = {
     "save_strategy": "toolphys.plan.strategy_store",
     "load_strategies": "toolphys.plan.strategy_store",
     "strategy_key": "toolphys.plan.strategy_store",
-    "Planner": "toolphys.plan.solve",
-    "solve": "toolphys.plan.solve",
-    "limit_violations": "toolphys.plan.solve",
-    "search": "toolphys.plan.search",
-    "SearchResult": "toolphys.plan.search",
-    "strategy_combinations": "toolphys.plan.search",
+    "Planner": "toolphys.plan.planner",
+    "solve": "toolphys.plan.planner",
+    "limit_violations": "toolphys.plan.planner",
+    "search": "toolphys.plan.strategy_search",
+    "SearchResult": "toolphys.plan.strategy_search",
+    "strategy_combinations": "toolphys.plan.strategy_search",
     "mimic_human": "toolphys.plan.baselines",
     "kinematic_planner": "toolphys.plan.baselines",
     "compiled_nlpsol": "toolphys.plan.compiled",
 }
 
 __all__ = list(_EXPORTS)
-
-
-class _Package(types.ModuleType):
-    """Keeps the exported functions ``search`` and ``solve`` visible when their submodules
-    ``toolphys.plan.search`` / ``toolphys.plan.solve`` are imported: the import system binds a
-    loaded submodule as an attribute of its package, which would shadow the function."""
-
-    def __setattr__(self, name, value):
-        if name in _EXPORTS and isinstance(value, types.ModuleType) and value.__name__ == f"{__name__}.{name}":
-            return
-        super().__setattr__(name, value)
-
-
-sys.modules[__name__].__class__ = _Package
 
 
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, tuple(__all__))

@@ -20,7 +20,7 @@ from toolphys.errors import PlanningError
 from toolphys.plan.chain import functional_values
 from toolphys.plan.ik import IPOPT_QUIET
 from toolphys.plan.interrupt import solve_interruptibly
-from toolphys.plan.solve import Planner, limit_violations
+from toolphys.plan.planner import Planner, limit_violations
 from toolphys.plan.strategy import Strategy
 from toolphys.plan.vkc import build_vkc
 

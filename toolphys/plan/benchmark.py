@@ -71,8 +71,8 @@ def run(quick: bool, out: Path) -> dict:
     import polars as pl
 
     from toolphys.assets import load_robot, load_tool
-    from toolphys.plan.search import search
-    from toolphys.plan.solve import Planner
+    from toolphys.plan.planner import Planner
+    from toolphys.plan.strategy_search import search
 
     knots = 12 if quick else 40
     tool = load_tool("hammer")

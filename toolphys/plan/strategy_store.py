@@ -18,7 +18,7 @@ __all__ = ["load_strategies", "save_strategy", "strategy_key"]
 
 
 def strategy_key(strategy: Strategy) -> tuple[str, str, float]:
-    """``(affordance, functional, grasp_roll)``: what `toolphys.plan.search` calls a strategy by."""
+    """``(affordance, functional, grasp_roll)``: what `toolphys.plan.strategy_search` calls a strategy by."""
     return strategy.affordance, strategy.functional, float(strategy.grasp_roll)
 
 

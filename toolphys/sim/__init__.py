@@ -9,12 +9,9 @@ from __future__ import annotations
 
 from toolphys.lazy import lazy_exports
 
-# imported eagerly: the submodule ``toolphys.sim.simulate`` would otherwise shadow the function
-# of the same name as an attribute of this package once anything imported the submodule
-from toolphys.sim.simulate import simulate
-
 _EXPORTS = {
-    "Simulation": "toolphys.sim.simulate",
+    "simulate": "toolphys.sim.simulation",
+    "Simulation": "toolphys.sim.simulation",
     "Trace": "toolphys.sim.trace",
     "Effect": "toolphys.sim.effect",
     "EffectRule": "toolphys.sim.effect",
@@ -25,7 +22,7 @@ _EXPORTS = {
     "AffineTool": "toolphys.sim.affine_tool",
 }
 
-__all__ = ["simulate", *_EXPORTS]
+__all__ = list(_EXPORTS)
 
 
 __getattr__, __dir__ = lazy_exports(__name__, _EXPORTS, tuple(__all__))

@@ -49,7 +49,7 @@ def run(quick: bool, out: Path) -> dict:
     from toolphys.assets.task import load_task
     from toolphys.sim.scene import build_scene
     from toolphys.sim.settings import SimSettings
-    from toolphys.sim.simulate import Simulation, _StepPotential
+    from toolphys.sim.simulation import Simulation, _StepPotential
 
     task = load_task("walnut")
     settings = SimSettings.from_dict(task.sim)
@@ -120,7 +120,7 @@ def run(quick: bool, out: Path) -> dict:
 
 def _observer_cost(scene, tool, demo, out: Path, bare_cpu: float) -> dict:
     """CPU time of the trial with fracture and properties, and of the observers alone (s)."""
-    from toolphys.sim.simulate import Simulation, default_observers
+    from toolphys.sim.simulation import Simulation, default_observers
 
     spent = {}
 

@@ -1,7 +1,7 @@
 """Fill the variable registry after every step (issue 4, ``toolphys.sim.properties``).
 
 :class:`PropertyObserver` is a simulation observer (``f(sim, row)``, see
-`toolphys.sim.simulate.Simulation`): it adds one column per registry variable to the step's
+`toolphys.sim.simulation.Simulation`): it adds one column per registry variable to the step's
 row and the per-vertex fields ``von_mises`` (Pa) and ``contact_force`` (N) that recordings draw
 (into ``sim.frame_fields``, stored with the frame). Run it before the `FractureObserver`, on the
 step's converged state.

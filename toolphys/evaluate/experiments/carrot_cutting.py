@@ -51,7 +51,7 @@ def contact_angles(strategy) -> tuple[float, float]:
     """``(d_tool, blade angle)`` at the strategy's goal instant (rad; blade angle NaN without a blade)."""
     import pinocchio as pin
 
-    from toolphys.evaluate.strategy_motion import strategy_vkc
+    from toolphys.evaluate.tool_motion import strategy_vkc
 
     vkc = strategy_vkc(strategy)
     model, data = vkc.model, vkc.model.createData()

@@ -1,7 +1,7 @@
 """Experiment 1 (paper Fig. 4): the human arm with the hammer — which strategy is cheapest?
 
 Every (grasp part, striking part, grasp roll) of the tool is planned for the ISB human arm
-(`toolphys.plan.search`) for one strike goal on its workspace's walnut; the strategies are ranked
+(`toolphys.plan.strategy_search`) for one strike goal on its workspace's walnut; the strategies are ranked
 by total cost ``C_u + C_qdot + T`` and the ``n`` cheapest valid ones are reported with ``C_qdot``
 and ``C_u``. A strategy is *human-like* when it does what a person does with the tool: grasps its
 handle (any of ``tool.handle``'s parts, from either side; the ``human_grasp`` part for a tool
@@ -11,7 +11,7 @@ head's face), at any roll. The paper finds the human-like strategy the cheapest 
 The cost ranks strategies that reach the planner's goal (a velocity at the contact), which is
 learned from face strikes and says nothing of the striking part's shape; whether a strategy
 produces the effect is the simulator's to say. The ``verified`` cheapest valid strategies are
-therefore executed on the task (`toolphys.evaluate.execute`, the size's walnut and steps), and
+therefore executed on the task (`toolphys.evaluate.execution`, the size's walnut and steps), and
 the person's strategy is also ranked among those that crack the walnut (``effective_rank``).
 
 The paper's claim, that the person's strategy is among the cheapest, is read on those: the
@@ -128,7 +128,7 @@ def effect_of(strategy, task: str, steps: int, target: str, seed: int, workspace
     """``(effect label, whether it is the task's success effect)`` of executing ``strategy`` on
     ``task`` with ``target`` for ``steps`` steps, the task frame at ``workspace`` (a job for an
     executor's worker)."""
-    from toolphys.evaluate.execute import execute
+    from toolphys.evaluate.execution import execute
 
     trial = execute(strategy, task, steps=steps, target=target, seed=seed, workspace=workspace)
     return trial.effect, bool(trial.success)

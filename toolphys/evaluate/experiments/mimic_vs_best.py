@@ -3,7 +3,7 @@
 For each robot, the *mimic* baseline (`toolphys.plan.mimic_human`: the person's grasp and
 striking parts, the demonstration's tool trajectory tracked by IK and slowed until within the
 robot's limits) is costed with the planner's formula, and compared with the cheapest strategy of
-the full search (`toolphys.plan.search`, in-OCP goal) for the same strike goal. The paper finds
+the full search (`toolphys.plan.strategy_search`, in-OCP goal) for the same strike goal. The paper finds
 the searched strategy cheaper for both Baxter and the UR5, and different from the person's.
 """
 

@@ -17,7 +17,7 @@ side, the head's end) puts the momentum on a narrower contact and smashes the wa
 speed (the quick run's cheapest strategies struck with them, and 12 of 12 trials smashed). A
 goal for any part is the Fig. 7 question, where there is no demonstrated part.
 
-Each strategy is executed ``size.trials`` times (`toolphys.evaluate.execute`) with the walnut's
+Each strategy is executed ``size.trials`` times (`toolphys.evaluate.execution`) with the walnut's
 Young's modulus and fracture strain drawn independently in ``±size.randomize`` around their
 nominal values (`toolphys.evaluate.dataset.randomize_material`, one seed per trial), through the
 resumable batch runner (`toolphys.evaluate.batch.run_batch`): a trial is written to
@@ -128,7 +128,7 @@ def plan_strategies(robot, *, goal, size: ExperimentSize, executor=None, seed: i
 def execute_trial(spec: dict, *, strategies: Path) -> dict:
     """Batch job: execute ``strategies/<spec['strategy']>`` with the spec's material and seed;
     returns the `Trial` as a dict (top level, picklable)."""
-    from toolphys.evaluate.execute import execute
+    from toolphys.evaluate.execution import execute
     from toolphys.plan.strategy import Strategy
 
     strategy = Strategy.load(Path(strategies) / spec["strategy"])

@@ -21,7 +21,7 @@ def configure(parser):
 
 def run(args) -> int:
     from toolphys.errors import SimulationError
-    from toolphys.sim.simulate import simulate
+    from toolphys.sim.simulation import simulate
 
     out = args.out or Path("runs") / f"simulate-{Path(str(args.demo)).stem}-{time.strftime('%Y%m%d-%H%M%S')}"
     start = time.perf_counter()

@@ -75,7 +75,7 @@ def _solve_batch(robot, tool, goal, combos, goal_mode, knots, transcription, see
     The strategies come back without their VKC (a pinocchio model per strategy is heavy to ship
     between processes); `toolphys.plan.build_vkc` rebuilds it from the names.
     """
-    from toolphys.plan.solve import Planner
+    from toolphys.plan.planner import Planner
 
     planner = Planner(robot, knots=knots, transcription=transcription, **ocp_options)
     out = []
@@ -102,7 +102,7 @@ def search(robot, tool, goal, *, executor=None, affordances=None, functionals=No
     affordances, functionals : parts to try (default: all); rolls : grasp rolls (rad).
     band_backs : also grasp every band among ``affordances`` from its other side
         (`grasp_candidates`; a handle held from either side).
-    goal_mode, knots, transcription, seed : as for `toolphys.plan.solve`.
+    goal_mode, knots, transcription, seed : as for `toolphys.plan.planner`.
     batches : number of jobs (default: one per worker of the executor, 1 when serial).
     progress : optional callable ``progress(n_done, n_total)``.
     known : strategies already solved, by ``(affordance, functional, roll)``: not solved again

@@ -21,7 +21,7 @@ from toolphys.learn.engine import OperonEngine
 from toolphys.learn.expression import Expression
 from toolphys.learn.fitting import fit_expression
 from toolphys.learn.hierarchy import level_of
-from toolphys.learn.idsr import idsr, variable_frame
+from toolphys.learn.iterative_deepening import idsr, variable_frame
 
 __all__ = ["plain_regression", "compare_with_idsr"]
 

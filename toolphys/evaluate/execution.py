@@ -1,7 +1,7 @@
 """Executing a planned strategy in the simulator: one `Trial` (paper §IV-C).
 
 ``execute(strategy, task)`` turns the strategy's joint trajectory into the tool's pose trajectory
-(`toolphys.evaluate.strategy_motion`), simulates it against the task's target
+(`toolphys.evaluate.tool_motion`), simulates it against the task's target
 (`toolphys.simulate`) and reports what happened to the target as the simulator judged it by the
 task's effect rule (``trace.effect``, `toolphys.sim.effect.Effect`). Success is the rule's
 *success effect*: ``cracked`` for a ``crack`` rule (the walnut), ``cut`` (split in two) for a
@@ -118,10 +118,10 @@ def execute(strategy, task, *, material=None, seed: int = 0, record=None, steps:
     """
     from toolphys.assets import load_target
     from toolphys.assets.task import Task, load_task
-    from toolphys.evaluate.strategy_motion import strategy_motion
+    from toolphys.evaluate.tool_motion import strategy_motion
     from toolphys.sim.properties import trial_features
     from toolphys.sim.scene import resolve_material
-    from toolphys.sim.simulate import simulate
+    from toolphys.sim.simulation import simulate
 
     start = time.perf_counter()
     task = task if isinstance(task, Task) else load_task(task)
