@@ -26,6 +26,7 @@ from numba import njit
 
 from .barrier import barrier_first_derivative
 from .contact import KIND_EE, KIND_EV, KIND_FV, KIND_PV, KIND_SIZE, KIND_VV, collision_distance
+from .distance.affine_projection import plane_coordinates
 from .distance.edge_edge_mollifier import edge_edge_mollifier
 from .distance_type import EE_AUTO, EE_EA_EB, edge_edge_distance_type
 
@@ -90,7 +91,35 @@ def _segment_parameter(p, e0, e1):
 
 @njit(cache=True)
 def closest_point_weights(x, kind, v, dtype):
-    """Weights (4,) with ``Σ_i w_i x[v_i]`` the pair's relative position (module docstring)."""
+    """Closest-point weights of one collision pair.
+
+    Parameters
+    ----------
+    x : (n, 3) float64
+        Positions, in m.
+    kind : int
+        ``KIND_VV … KIND_PV`` (:mod:`toolphys.kernels.contact`).
+    v : (4,) int64
+        The pair's vertex ids (−1 padded).
+    dtype : int
+        Edge–edge distance type (``EE_AUTO`` to classify here); unused for other kinds.
+
+    Returns
+    -------
+    (4,) float64
+        ``w`` with ``Σ_i w_i x[v_i]`` the pair's relative position (module docstring).
+
+    Notes
+    -----
+    The point–plane barycentrics ``β₁, β₂`` (``p − t0 = β₁ (t1 − t0) + β₂ (t2 − t0) + γ n``)
+    and the ``EA_EB`` parameters (``eb0 − ea0 = s (ea1 − ea0) − t (eb1 − eb0) + γ n``) are
+    :func:`toolphys.kernels.distance.affine_projection.plane_coordinates` of
+    ``w = b1 u + b2 v + γ n``, Cramer's rule with the normal ``n = u × v``,
+    ``b1 = ((w × v)·n)/(n·n)``, ``b2 = ((u × w)·n)/(n·n)``: ``(β₁, β₂) = (b1, b2)`` for
+    ``w, u, v = p − t0, t1 − t0, t2 − t0`` and ``(s, −t)`` for ``eb0 − ea0, ea1 − ea0,
+    eb1 − eb0``. It is the projection of the typed point–plane and line–line distances,
+    accurate for slivers and nearly parallel edges, where the Gram normal equations cancel.
+    """
     w = np.zeros(4)
     if kind == KIND_VV:
         w[0] = 1.0
@@ -101,15 +130,7 @@ def closest_point_weights(x, kind, v, dtype):
         w[1] = -(1.0 - a)
         w[2] = -a
     elif kind == KIND_FV:
-        u = x[v[2]] - x[v[1]]
-        q = x[v[3]] - x[v[1]]
-        r = x[v[0]] - x[v[1]]
-        uu = u @ u
-        uq = u @ q
-        qq = q @ q
-        det = uu * qq - uq * uq
-        b1 = (qq * (r @ u) - uq * (r @ q)) / det
-        b2 = (uu * (r @ q) - uq * (r @ u)) / det
+        b1, b2, _ = plane_coordinates(x[v[0]] - x[v[1]], x[v[2]] - x[v[1]], x[v[3]] - x[v[1]])
         w[0] = 1.0
         w[1] = -(1.0 - b1 - b2)
         w[2] = -b1
@@ -121,17 +142,9 @@ def closest_point_weights(x, kind, v, dtype):
         eb1 = x[v[3]]
         t = edge_edge_distance_type(ea0, ea1, eb0, eb1) if dtype == EE_AUTO else dtype
         if t == EE_EA_EB:
-            ua = ea1 - ea0
-            ub = eb1 - eb0
-            d0 = ea0 - eb0
-            a = ua @ ua
-            b = ua @ ub
-            c = ub @ ub
-            d = ua @ d0
-            e = ub @ d0
-            det = a * c - b * b
-            s = (b * e - c * d) / det
-            tt = (a * e - b * d) / det
+            # eb0 − ea0 = s (ea1 − ea0) − t (eb1 − eb0) + γ n at the lines' closest points
+            s, mt, _ = plane_coordinates(eb0 - ea0, ea1 - ea0, eb1 - eb0)
+            tt = -mt
         elif t < 4:
             s = float(t // 2)
             tt = float(t % 2)

@@ -3,7 +3,14 @@
 By type (:mod:`toolphys.kernels.distance_type`): two end points → point–point; an end point
 and the other edge's interior → point–line; ``EA_EB`` → line–line; in m². Gradient (12,) and
 Hessian (12, 12) over ``[ea0, ea1, eb0, eb1]``. ``dtype = EE_AUTO`` (the default) chooses the
-type; near-parallel edges get an end-point type, never ``EA_EB``.
+type with :func:`toolphys.kernels.distance_type.edge_edge_distance_type`: ``EA_EB`` whenever
+the segments' closest points are both interior, also for nearly parallel edges; only edges
+parallel to within ``‖ua × ub‖² ≤ EDGE_EDGE_PARALLEL_TOLERANCE ‖ua‖²‖ub‖²`` (sin²θ ≤ 1e−14),
+or with a zero-length edge, always get an end point type. The line–line distance is accurate
+down to that tolerance (cross-product solve, :mod:`.affine_projection`: ≤ 1e−17 D² at
+sin²θ = 1e−14), so the automatic distance equals the classifier's to rounding. Its Hessian
+grows like ``1 + d/(ℓ² sin²θ)`` near parallel (ℓ the edge lengths), which the barrier's
+edge–edge mollifier (:mod:`.edge_edge_mollifier`, ∝ sin²θ there) offsets.
 """
 
 import numpy as np

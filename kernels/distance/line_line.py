@@ -2,8 +2,11 @@
 
 ``d = min_{s,t} ‖ea0 + s(ea1 − ea0) − eb0 − t(eb1 − eb0)‖² = ((ea0 − eb0)·n)² / ‖n‖²`` with
 ``n = (ea1 − ea0) × (eb1 − eb0)`` (m²); gradient (12,) and Hessian (12, 12) over
-``[ea0, ea1, eb0, eb1]``. The ``EA_EB`` branch of the edge–edge distance; undefined for
-parallel lines.
+``[ea0, ea1, eb0, eb1]``. The ``EA_EB`` branch of the edge–edge distance. Computed not by that
+formula (first order in the rounding of ``n``) but as the squared norm of the residual at
+``(s, t)`` from Cramer's rule with ``n``, projected onto ``n`` to drop its rounding
+(:mod:`.affine_projection`): accurate for nearly parallel lines; undefined
+(ZeroDivisionError) for exactly parallel ones.
 """
 
 import numpy as np

@@ -4,7 +4,11 @@
   plane; gradient (3,) and Hessian (3, 3) with respect to ``p`` only (the plane is static).
 * ``point_triangle_plane_distance(p, t0, t1, t2)``: distance to the plane through a triangle,
   the ``P_T`` branch of the point–triangle distance; gradient (12,) and Hessian (12, 12) over
-  ``[p, t0, t1, t2]``.
+  ``[p, t0, t1, t2]``. ``d = ‖r‖²`` for the residual ``r = w − b1 u − b2 v`` at the
+  barycentrics ``b1 = ((w × v)·n)/(n·n)``, ``b2 = ((u × w)·n)/(n·n)`` (``u = t1 − t0``,
+  ``v = t2 − t0``, ``w = p − t0``, ``n = u × v``), projected onto ``n`` to drop its rounding
+  (:mod:`.affine_projection`): equal to ``(w·n)²/(n·n)`` but accurate for slivers; undefined
+  (ZeroDivisionError) for a degenerate triangle, ``n = 0``.
 """
 
 import numpy as np
