@@ -7,7 +7,15 @@ from pathlib import Path
 
 import pytest
 
-from tests.notebooks.browser import REPO, browser_page, full_screenshot, page_errors, served
+from tests.extras import require_program
+from tests.notebooks.browser import (
+    CHROMIUM,
+    REPO,
+    browser_page,
+    full_screenshot,
+    page_errors,
+    served,
+)
 
 SHOTS = REPO / "runs" / "notebooks"
 LONG = 240_000  # ms: a cell that runs a simulation, IDSR or a strategy search
@@ -38,6 +46,7 @@ def check_clean(page, server):
 
 @pytest.fixture
 def app(request):
+    require_program(CHROMIUM, "chromium")
     name = request.param
     with served(Path("notebooks") / f"{name}.py") as server, browser_page() as page:
         page.goto(server.url)
