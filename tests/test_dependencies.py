@@ -43,8 +43,8 @@ def _imports(folder):
 @cache
 def _distribution(top_level):
     spec = importlib.util.find_spec(top_level)
-    if spec is None:
-        return f"<{top_level}: not installed>"
+    if spec is None:  # not installed (an extra left out): its import name stands for it
+        return canonicalize_name(top_level)
     if spec.origin is not None:
         return owner(spec.origin)
     # a namespace package (mpl_toolkits): the distributions of the files inside it
