@@ -39,7 +39,12 @@ _EXPORTS = {
     "simulate": "toolphys.sim",
     "Trace": "toolphys.sim",
     "Effect": "toolphys.sim",
-    # batch
+    # batches
+    "run_batch": "toolphys.batch",
+    "load_records": "toolphys.batch",
+    "TrialRecord": "toolphys.batch",
+    "BatchReport": "toolphys.batch",
+    "trial_key": "toolphys.batch",
     "load_dataset": "toolphys.evaluate",
     # learning
     "fit_expression": "toolphys.learn",

@@ -11,7 +11,7 @@ from tests.evaluate import dataset_trials
 from tests.evaluate.dataset_trials import NOMINAL, specs, synthetic_trace, two_blocks
 from tests.extras import require_extra
 from toolphys import ConfigError, EvaluationError, load_dataset
-from toolphys.evaluate.batch import run_batch, trial_key
+from toolphys.batch import run_batch, trial_key
 from toolphys.evaluate.dataset import (
     DATASET_FILE,
     PARAMETER_COLUMNS,

@@ -90,11 +90,9 @@ def test_the_persons_strategy_is_among_the_cheapest_that_crack_the_walnut():
     walnut: the quickest way to 2.5 m/s, pounding with the butt, knocks the walnut aside, and the
     person's face strike is among the cheapest strategies that crack it."""
     from toolphys.evaluate.experiments import CHEAPEST_MARGIN, human_strategies
-    from toolphys.parallel import make_executor
 
     size = dataclasses.replace(ExperimentSize.quick(), max_parts=None, verified=12)
-    with make_executor("local", workers=2) as pool:
-        r = human_strategies(size=size, executor=pool)
+    r = human_strategies(size=size, executor="local", workers=2)
     hammer = load_tool("hammer")
     valid = r.table.filter(pl.col("status") == "ok")
     assert valid.height >= 50 and r.verified == 12 and r.human_rank < r.verified
@@ -193,7 +191,7 @@ def test_carrot_cutting_reports_angles_at_contact(tmp_path):
 
 
 def test_small_table_one_ours_beats_the_kinematic_baseline_for_both_robots(tmp_path):
-    from toolphys.evaluate.batch import load_records
+    from toolphys.batch import load_records
     from toolphys.evaluate.experiments import success_rates
 
     # the UR5's cheapest face strike at rolls π/2 and 3π/2 (roll π/2) smashes the coarse walnut at

@@ -21,13 +21,13 @@ def test_plan_job_writes_table_best_and_recording(tmp_path, capsys):
     best = Strategy.load(out / "best.json")
     assert best.ok and best.cost["total"] == table["total"][0]
     assert str(out / "plan.rrd") in capsys.readouterr().out
-    assert len(list((out / "strategies").glob("*.json"))) == 4
+    assert len(list((out / "search" / "trials").glob("*.json"))) == 4  # one record per strategy
     # a re-run resumes: nothing is solved again, the table is the same
     (out / "strategies.parquet").unlink()
     assert main(["plan", "--robot", "ur5", "--tool", "hammer", "--goal", str(goal), "--out", str(out),
                  "--knots", "8", "--rolls", "1", "--affordances", "p2", "--functionals", "p6", "p1",
                  "--executor", "serial", "--no-compile"]) == 0
-    assert "resuming: 4 strategies" in capsys.readouterr().out
+    assert "resumed: 4 of 4 strategies" in capsys.readouterr().out
     assert pl.read_parquet(out / "strategies.parquet").select("affordance", "functional", "total").equals(
         table.select("affordance", "functional", "total"))
     # other settings in the same folder are refused

@@ -28,14 +28,12 @@ def planner(ur5):
     return Planner(ur5, knots=KNOTS)
 
 
-def _search(ur5, hammer, goal, executor=None):
+def _search(ur5, hammer, goal, **batch):
     return search(ur5, hammer, goal, affordances=["handle_side", "face"], functionals=["face", "peen"],
-                  rolls=(0.0, np.pi / 2), knots=KNOTS, goal_mode="two_step", executor=executor)
+                  rolls=(0.0, np.pi / 2), knots=KNOTS, goal_mode="two_step", **batch)
 
 
 def test_search_is_ranked_and_deterministic(ur5, hammer, goal):
-    from toolphys.parallel import make_executor
-
     first = _search(ur5, hammer, goal)
     table = first.table
     assert table.height == 6  # (handle_side: face, peen; face: peen) x 2 rolls
@@ -46,8 +44,7 @@ def test_search_is_ranked_and_deterministic(ur5, hammer, goal):
     # valid strategies come first, then the invalid ones with their reason
     statuses = table["status"].to_list()
     assert statuses == sorted(statuses, key=lambda s: s != "ok")
-    with make_executor("serial") as executor:
-        again = _search(ur5, hammer, goal, executor=executor)
+    again = _search(ur5, hammer, goal, executor="local", workers=2)  # one trial per strategy, in two processes
     cols = ["affordance", "functional", "grasp_roll", "status"]
     assert again.table.select(cols).equals(table.select(cols))
     np.testing.assert_allclose(again.table["total"].to_numpy(), table["total"].to_numpy(), rtol=1e-9)

@@ -1,7 +1,6 @@
-"""Evaluation: resumable batches of trials, the simulated dataset, experiments (DESIGN §2).
+"""Evaluation: the simulated dataset, executing strategies, experiments, reports (DESIGN §2).
 
-Names are resolved lazily so that importing the batch runner does not import polars or the
-simulator.
+Names are resolved lazily so that importing one does not import polars or the simulator.
 """
 
 from __future__ import annotations
@@ -9,11 +8,6 @@ from __future__ import annotations
 from toolphys.lazy import lazy_exports
 
 _EXPORTS = {
-    "TrialRecord": "toolphys.evaluate.batch",
-    "BatchReport": "toolphys.evaluate.batch",
-    "trial_key": "toolphys.evaluate.batch",
-    "run_batch": "toolphys.evaluate.batch",
-    "load_records": "toolphys.evaluate.batch",
     "dataset_specs": "toolphys.evaluate.dataset",
     "dataset_trial": "toolphys.evaluate.dataset",
     "simulate_trial": "toolphys.evaluate.dataset",

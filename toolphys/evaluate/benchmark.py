@@ -15,7 +15,7 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
-from toolphys.evaluate.batch import run_batch
+from toolphys.batch import run_batch
 from toolphys.evaluate.dataset import dataset_specs, dataset_trial
 
 __all__ = ["noop_trial", "executor_overhead", "dataset_throughput", "run"]

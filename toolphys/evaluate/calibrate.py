@@ -12,7 +12,7 @@ simulated ones with the same status is predicted to have it too. A simulation th
 error is kept) is labelled ``failed``, which matches no observation; the bisection ranks it with
 the strongest status, the only place a diverging strike can sit in the order. For the ``cut``
 rule every demonstration (or the first ``max_demos`` by name) is simulated. All simulations of a
-round run in parallel through `toolphys.evaluate.batch.run_batch`, so a calibration resumes
+round run in parallel through `toolphys.batch.run_batch`, so a calibration resumes
 where it stopped.
 """
 
@@ -106,7 +106,7 @@ def calibrate(task, *, E_values, stretch_values, target=None, steps=None, max_de
     """
     from toolphys.assets import list_demos, load_demo
     from toolphys.assets.task import load_task
-    from toolphys.evaluate.batch import run_batch
+    from toolphys.batch import run_batch
     from toolphys.sim.effect import effect_rule
 
     task_obj = load_task(task)

@@ -2,8 +2,8 @@
 
 A dataset lives in a folder ``OUT``:
 
-* ``OUT/trials/KEY.json``: one `toolphys.evaluate.batch.TrialRecord` per trial (the resumable
-  batch, see `toolphys.evaluate.batch`), whose result is the trial's row;
+* ``OUT/trials/KEY.json``: one `toolphys.batch.TrialRecord` per trial (the resumable
+  batch, see `toolphys.batch`), whose result is the trial's row;
 * ``OUT/traces/KEY/``: each trial's `toolphys.sim.Trace` (kept unless asked not to; a failed trial
   keeps the trace up to the failing step);
 * ``OUT/dataset.parquet``: every row in one table (`write_dataset`), read by `load_dataset`;
@@ -61,8 +61,8 @@ from pathlib import Path
 
 import numpy as np
 
+from toolphys.batch import TRIALS_DIR, load_records, trial_key, write_atomic
 from toolphys.errors import ConfigError, EvaluationError
-from toolphys.evaluate.batch import TRIALS_DIR, load_records, trial_key, write_atomic
 
 __all__ = [
     "shipped_datasets",
@@ -293,7 +293,7 @@ def _parameter_row(spec: dict, key: str | None = None) -> dict:
 
 def simulate_trial(spec: dict, *, out: Path, demos: Path | None = None, keep_trace: bool = True,
                    recordings: Path | None = None) -> dict:
-    """Simulate one dataset trial and return its row (a `toolphys.evaluate.batch.run_batch` trial).
+    """Simulate one dataset trial and return its row (a `toolphys.batch.run_batch` trial).
 
     The trace is written to ``out/traces/KEY/`` through a temporary folder renamed into place
     (also when the simulation fails part-way, so the steps computed are kept). The task runs

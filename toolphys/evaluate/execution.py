@@ -23,7 +23,7 @@ from pathlib import Path
 
 from toolphys.errors import SimulationError, ToolphysError
 
-__all__ = ["Trial", "execute", "success_effect", "TRIAL_STATUSES"]
+__all__ = ["Trial", "execute", "execute_spec", "execution_trial", "workspace_spec", "success_effect", "TRIAL_STATUSES"]
 
 #: ``ok``: simulated; ``not_executable``: the strategy was invalid; ``failed``: the simulation raised
 TRIAL_STATUSES = ("ok", "not_executable", "failed")
@@ -156,3 +156,33 @@ def execute(strategy, task, *, material=None, seed: int = 0, record=None, steps:
         trace_path=None if trace_path is None else str(trace_path), recording=recording,
         wall_time=time.perf_counter() - start, trace=trace,
     )
+
+
+def execute_spec(strategy, spec: dict) -> dict:
+    """Execute ``strategy`` as a batch trial's ``spec`` asks: ``task``, ``seed`` and, when given,
+    ``material`` (a dict of `Material` fields), ``steps``, ``target`` and ``workspace``
+    (``{"table_height": m, "target_position": [x, y, z] m}``); the `Trial` as `Trial.to_dict`."""
+    import numpy as np
+
+    from toolphys.assets.types import Workspace
+
+    where = spec.get("workspace")
+    workspace = None if where is None else Workspace(table_height=float(where["table_height"]),
+                                                     target_position=np.asarray(where["target_position"], float))
+    trial = execute(strategy, spec["task"], material=spec.get("material"), seed=spec["seed"], steps=spec.get("steps"),
+                    target=spec.get("target"), workspace=workspace)
+    return trial.to_dict()
+
+
+def execution_trial(spec: dict) -> dict:
+    """Batch trial (`toolphys.batch.run_batch`): execute the strategy the spec carries
+    (``spec["strategy"]``, `Strategy.to_dict`) as `execute_spec` does."""
+    from toolphys.plan.strategy import Strategy
+
+    return execute_spec(Strategy.from_dict(spec["strategy"], source="execution trial spec"), spec)
+
+
+def workspace_spec(workspace) -> dict:
+    """A `Workspace` as the JSON values `execute_spec` reads."""
+    return {"table_height": float(workspace.table_height),
+            "target_position": [float(v) for v in workspace.target_position]}

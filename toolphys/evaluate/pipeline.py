@@ -133,12 +133,11 @@ def run_pipeline(out, settings: PipelineSettings | None = None, *, executor: str
     recordings : folder of the rerun recordings (default ``recordings/<out name>/``).
     """
     from toolphys.assets import load_robot, load_target, load_tool
+    from toolphys.batch import run_batch
     from toolphys.errors import ToolphysError
-    from toolphys.evaluate.batch import run_batch
     from toolphys.evaluate.dataset import dataset_specs, dataset_trial, load_dataset, write_dataset
     from toolphys.evaluate.execution import execute
     from toolphys.evaluate.experiments.settings import candidate_parts, strike_goal
-    from toolphys.parallel import make_executor
     from toolphys.plan import build_vkc, search
     from toolphys.record.plan import record_strategy
 
@@ -192,9 +191,9 @@ def run_pipeline(out, settings: PipelineSettings | None = None, *, executor: str
     # 3. plan
     t = time.perf_counter()
     parts = candidate_parts(tool, settings.max_parts)
-    with make_executor(executor, workers=workers, address=address) as pool:
-        found = search(robot, tool, goal, executor=pool, affordances=parts, functionals=parts, rolls=settings.rolls,
-                       knots=settings.knots, seed=settings.seed)
+    found = search(robot, tool, goal, out=out / "search", executor=executor, workers=workers, address=address,
+                   affordances=parts, functionals=parts, rolls=settings.rolls, knots=settings.knots, seed=settings.seed,
+                   progress=progress)
     found.table.write_parquet(out / "strategies.parquet")
     files["strategies"] = str(out / "strategies.parquet")
     best = found.strategies[0]

@@ -93,13 +93,47 @@ class Strategy:
             for i in range(values.shape[1]):
                 columns[f"{key}_{i}"] = values[:, i]
         pl.DataFrame(columns).write_parquet(pq)
-        meta = {
+        js.write_text(json.dumps(self._description(), indent=2, default=float))
+        return js
+
+    def _description(self) -> dict:
+        """Everything but the trajectory and the VKC, as JSON values."""
+        return {
             "robot": self.robot, "tool": self.tool, "affordance": self.affordance, "functional": self.functional,
             "grasp_roll": self.grasp_roll, "goal_mode": self.goal_mode, "cost": self.cost, "status": self.status,
             "goal": None if self.goal is None else self.goal.to_dict(), "meta": self.meta,
         }
-        js.write_text(json.dumps(meta, indent=2, default=float))
-        return js
+
+    def to_dict(self) -> dict:
+        """The strategy as JSON values, trajectory included (floats exact through ``json``), without
+        its VKC; `from_dict` reads it back."""
+        q = np.asarray(self.trajectory["q"], float)
+        trajectory = {key: np.asarray(self.trajectory[key], float).tolist() for key in ("t", "q", "qdot", "u")}
+        return {**self._description(), "dof": int(q.shape[1]) if q.ndim == 2 else 0, "trajectory": trajectory}
+
+    @classmethod
+    def from_dict(cls, data: dict, source: str = "strategy") -> Strategy:
+        """The strategy `to_dict` wrote; `PlanningError` naming ``source`` when a field is missing."""
+        missing = sorted({"robot", "tool", "affordance", "functional", "grasp_roll", "goal_mode", "cost", "status",
+                          "dof", "trajectory"} - set(data))
+        if missing:
+            raise PlanningError(f"{source} is not a strategy: it lacks {', '.join(missing)}")
+        dof = int(data["dof"])
+        trajectory = {"t": np.asarray(data["trajectory"]["t"], float)}
+        for key in ("q", "qdot", "u"):
+            trajectory[key] = np.asarray(data["trajectory"][key], float).reshape(-1, dof)
+        return cls._from_description(data, trajectory, source)
+
+    @classmethod
+    def _from_description(cls, meta: dict, trajectory: dict, source: str, vkc=None) -> Strategy:
+        from toolphys.goal import GoalSpec
+
+        goal = None if meta.get("goal") is None else GoalSpec.from_dict(meta["goal"], source=source)
+        return cls(
+            robot=meta["robot"], tool=meta["tool"], affordance=meta["affordance"], functional=meta["functional"],
+            grasp_roll=float(meta["grasp_roll"]), goal_mode=meta["goal_mode"], trajectory=trajectory,
+            cost=meta["cost"], status=meta["status"], goal=goal, vkc=vkc, meta=meta.get("meta", {}),
+        )
 
     @classmethod
     def load(cls, path, *, robot=None, tool=None) -> Strategy:
@@ -116,8 +150,6 @@ class Strategy:
         """
         import polars as pl
 
-        from toolphys.goal import GoalSpec
-
         js, pq = strategy_files(path)
         for f in (js, pq):
             if not f.is_file():
@@ -128,16 +160,11 @@ class Strategy:
         q = np.column_stack([table[f"q_{i}"].to_numpy() for i in range(nv)])
         qdot = np.column_stack([table[f"qdot_{i}"].to_numpy() for i in range(nv)])
         u = np.column_stack([table[f"u_{i}"].to_numpy() for i in range(nv)])[:-1]
-        goal = None if meta.get("goal") is None else GoalSpec.from_dict(meta["goal"], source=str(js))
         vkc = None
         if robot is not None and tool is not None:
             vkc = _rebuild_vkc(meta, robot, tool, js)
-        return cls(
-            robot=meta["robot"], tool=meta["tool"], affordance=meta["affordance"], functional=meta["functional"],
-            grasp_roll=float(meta["grasp_roll"]), goal_mode=meta["goal_mode"],
-            trajectory={"t": table["t"].to_numpy(), "q": q, "qdot": qdot, "u": u},
-            cost=meta["cost"], status=meta["status"], goal=goal, vkc=vkc, meta=meta.get("meta", {}),
-        )
+        trajectory = {"t": table["t"].to_numpy(), "q": q, "qdot": qdot, "u": u}
+        return cls._from_description(meta, trajectory, str(js), vkc)
 
 
 def strategy_files(path) -> tuple[Path, Path]:

@@ -5,23 +5,35 @@ side, ``"<band>_back"`` (`grasp_candidates`): a band's own centre is on whicheve
 the mesh gives, so without its back a right hand could not hold a hammer's handle near its end in a
 power grip with the face ahead (`toolphys.assets.tool_parts.back_side`).
 
-The combinations are split into batches, one per worker, and each batch is solved by a job that
-builds one `Planner` (the NLP is built once per batch and reused for all its strategies). Batches
-run through `toolphys.parallel.make_executor` (serial by default). A combination that fails — a
-goal out of reach, a violated limit, an IPOPT failure — is kept with its status; the ranking puts
-valid strategies first by total cost, then the invalid ones. Ties are broken by the combination's
-order, so the table is deterministic.
+Every combination is one trial of a `toolphys.batch.run_batch` batch: solved on the executor asked
+for (serial by default), its strategy written to ``OUT/trials/KEY.json`` the moment it is solved, so
+an interrupted search loses no solved strategy and a search run again into the same folder solves
+only the rest. A trial's spec is the combination and the problem's description
+(`SearchProblem.description`: robot, tool, goal and planner settings), so a folder's records are
+never taken for those of another search. Each worker process builds one `Planner` per problem and
+reuses it for the problem's strategies (`_planner`: the NLP is built once per process).
+
+A combination that fails — a goal out of reach, a violated limit, an IPOPT failure — is kept with
+its status; a trial that raised is kept as a strategy whose status is ``"error: …"``. The ranking
+puts valid strategies first by total cost, then the invalid ones. Ties are broken by the
+combination's order, so the table is deterministic.
 """
 
 from __future__ import annotations
 
+import functools
+import hashlib
 import math
-from dataclasses import dataclass
+import pickle
+from dataclasses import dataclass, field
+
+import numpy as np
 
 from toolphys.errors import PlanningError
 from toolphys.plan.vkc import same_part
 
-__all__ = ["search", "SearchResult", "strategy_combinations", "grasp_candidates", "DEFAULT_ROLLS"]
+__all__ = ["search", "SearchResult", "SearchProblem", "solve_strategy", "strategy_combinations", "grasp_candidates",
+           "DEFAULT_ROLLS"]
 
 #: grasp rolls tried by default (rad): a quarter turn apart
 DEFAULT_ROLLS = (0.0, 0.5 * math.pi, math.pi, 1.5 * math.pi)
@@ -30,10 +42,12 @@ DEFAULT_ROLLS = (0.0, 0.5 * math.pi, math.pi, 1.5 * math.pi)
 @dataclass
 class SearchResult:
     """``table``: polars DataFrame, one row per combination, ranked (``rank`` 0 = best);
-    ``strategies``: the `Strategy` objects in the same order."""
+    ``strategies``: the `Strategy` objects in the same order; ``report``: the search batch's
+    `toolphys.batch.BatchReport` (how many strategies were solved now, how many found on disk)."""
 
     table: object
     strategies: list
+    report: object = None
 
     @property
     def best(self):
@@ -69,46 +83,99 @@ def strategy_combinations(tool, *, affordances=None, functionals=None, rolls=DEF
     return [(a, f, float(r)) for a in aff for f in fun if not same_part(a, f) for r in rolls]
 
 
-def _solve_batch(robot, tool, goal, combos, goal_mode, knots, transcription, seed, ocp_options, finished=None):
-    """Job: solve a list of combinations with one planner (top level, picklable).
+@dataclass(frozen=True, eq=False)
+class SearchProblem:
+    """What every strategy of one search shares.
 
-    The strategies come back without their VKC (a pinocchio model per strategy is heavy to ship
-    between processes); `toolphys.plan.build_vkc` rebuilds it from the names.
+    Attributes
+    ----------
+    robot, tool, goal : `Robot`, `Tool`, `GoalSpec`.
+    goal_mode, knots, transcription, seed : as for `toolphys.plan.planner.solve`.
+    ocp_options : passed to `toolphys.plan.ocp.OCP` (JSON values, e.g. ``compile=True``).
+    planner_key : SHA-256 of the pickled (robot, knots, transcription, ocp_options): equal keys
+        build equal planners, so a worker process reuses one (`_planner`); problems compare and
+        hash by it.
     """
+
+    robot: object
+    tool: object
+    goal: object
+    goal_mode: str = "in_ocp"
+    knots: int = 40
+    transcription: str = "inverse"
+    seed: int = 0
+    ocp_options: dict = field(default_factory=dict)
+    planner_key: str = field(init=False)
+
+    def __post_init__(self):
+        blob = pickle.dumps((self.robot, self.knots, self.transcription, sorted(self.ocp_options.items())))
+        object.__setattr__(self, "planner_key", hashlib.sha256(blob).hexdigest())
+
+    def __eq__(self, other):
+        return isinstance(other, SearchProblem) and other.planner_key == self.planner_key
+
+    def __hash__(self):
+        return hash(self.planner_key)
+
+    def description(self) -> dict:
+        """The problem as JSON values: robot and tool names, goal, planner settings (but
+        ``compile``, which changes how the NLP is evaluated, not its solution)."""
+        options = {k: v for k, v in self.ocp_options.items() if k != "compile"}
+        return {"robot": self.robot.name, "tool": self.tool.name, "goal": self.goal.to_dict(),
+                "goal_mode": self.goal_mode, "knots": int(self.knots), "transcription": self.transcription,
+                "seed": int(self.seed), "ocp_options": options}
+
+
+@functools.lru_cache(maxsize=2)
+def _planner(problem: SearchProblem):
+    """The `Planner` of ``problem``'s robot and settings, built once per process and key."""
     from toolphys.plan.planner import Planner
 
-    planner = Planner(robot, knots=knots, transcription=transcription, **ocp_options)
-    out = []
-    for index, (aff, fun, roll) in combos:
-        strategy = planner.solve(tool, aff, fun, goal, grasp_roll=roll, goal_mode=goal_mode, seed=seed)
-        strategy.vkc = None
-        out.append((index, strategy))
-        if finished:
-            finished(index, strategy)
-    return out
+    return Planner(problem.robot, knots=problem.knots, transcription=problem.transcription, **problem.ocp_options)
 
 
-def search(robot, tool, goal, *, executor=None, affordances=None, functionals=None, rolls=DEFAULT_ROLLS,
+def solve_strategy(problem: SearchProblem, spec: dict) -> dict:
+    """Trial of a search batch: solve the combination ``spec`` (``affordance``, ``functional``,
+    ``grasp_roll``) of ``problem``; the strategy as `Strategy.to_dict` (without its VKC, which
+    `toolphys.plan.build_vkc` rebuilds from the names)."""
+    strategy = _planner(problem).solve(problem.tool, spec["affordance"], spec["functional"], problem.goal,
+                                       grasp_roll=spec["grasp_roll"], goal_mode=problem.goal_mode, seed=problem.seed)
+    return strategy.to_dict()
+
+
+def _strategy_of(record, problem: SearchProblem):
+    """The strategy a search trial's record holds; a failed trial as a strategy ``"error: …"``."""
+    from toolphys.plan.strategy import Strategy
+
+    if record.status == "ok":
+        return Strategy.from_dict(record.result, source=f"search record {record.key}")
+    spec = record.spec
+    return Strategy(robot=problem.robot.name, tool=problem.tool.name, affordance=spec["affordance"],
+                    functional=spec["functional"], grasp_roll=float(spec["grasp_roll"]), goal_mode=problem.goal_mode,
+                    trajectory={"t": np.zeros(0), **{key: np.zeros((0, problem.robot.dof)) for key in ("q", "qdot", "u")}},
+                    cost={}, status=f"error: {record.error}", goal=problem.goal,
+                    meta={"traceback": record.traceback})
+
+
+def search(robot, tool, goal, *, out=None, executor: str = "serial", workers: int | None = None,
+           address: str | None = None, affordances=None, functionals=None, rolls=DEFAULT_ROLLS,
            goal_mode: str = "in_ocp", knots: int = 40, transcription: str = "inverse", seed: int = 0,
-           batches: int | None = None, progress=None, known: dict | None = None, on_result=None,
-           band_backs: bool = True, **ocp_options) -> SearchResult:
+           band_backs: bool = True, progress=False, retry_failed: bool = False, **ocp_options) -> SearchResult:
     """Solve every combination and rank them.
 
     Parameters
     ----------
     robot, tool, goal : `Robot`, `Tool`, `GoalSpec`.
-    executor : a concurrent.futures-style executor (`toolphys.parallel.make_executor`); None runs
-        serially in this process.
+    out : the search's batch folder (``out/trials/KEY.json``, one strategy each): a search run
+        again into it solves only what is missing. None: a temporary folder, removed at the end.
+    executor, workers, address : as for `toolphys.parallel.make_executor` (``"serial"``: in this
+        process).
     affordances, functionals : parts to try (default: all); rolls : grasp rolls (rad).
     band_backs : also grasp every band among ``affordances`` from its other side
         (`grasp_candidates`; a handle held from either side).
     goal_mode, knots, transcription, seed : as for `toolphys.plan.planner`.
-    batches : number of jobs (default: one per worker of the executor, 1 when serial).
-    progress : optional callable ``progress(n_done, n_total)``.
-    known : strategies already solved, by ``(affordance, functional, roll)``: not solved again
-        (resuming an interrupted search).
-    on_result : optional callable ``on_result(strategy)``, called in this process for each newly
-        solved strategy as soon as it (serially) or its batch (executor) finishes.
+    progress : True for a progress bar on stderr, or a callable ``progress(done, total)``.
+    retry_failed : solve again the combinations whose trial raised.
     ocp_options : passed to `toolphys.plan.ocp.OCP`, e.g. ``compile=True``.
 
     Returns
@@ -118,37 +185,21 @@ def search(robot, tool, goal, *, executor=None, affordances=None, functionals=No
     """
     import polars as pl
 
-    from toolphys.parallel import as_completed
+    from toolphys.batch import batch_folder, run_batch
 
-    combos = list(enumerate(strategy_combinations(tool, affordances=affordances, functionals=functionals, rolls=rolls,
-                                                         band_backs=band_backs)))
+    combos = strategy_combinations(tool, affordances=affordances, functionals=functionals, rolls=rolls,
+                                   band_backs=band_backs)
     if not combos:
         raise PlanningError(f"tool '{tool.name}': no (affordance, functional) pair of distinct parts to search")
-    args = (goal_mode, knots, transcription, seed, ocp_options)
-    known = known or {}
-    results: dict[int, object] = {i: known[c] for i, c in combos if c in known}
-    todo = [(i, c) for i, c in combos if i not in results]
-
-    def finished(index, strategy):
-        results[index] = strategy
-        if on_result:
-            on_result(strategy)
-        if progress:
-            progress(len(results), len(combos))
-
-    if progress:
-        progress(len(results), len(combos))
-    if executor is None:
-        _solve_batch(robot, tool, goal, todo, *args, finished=finished)
-    elif todo:
-        n = batches or max(1, int(getattr(executor, "_max_workers", 0) or 1))
-        chunks = [todo[i::n] for i in range(n) if todo[i::n]]
-        futures = [executor.submit(_solve_batch, robot, tool, goal, chunk, *args) for chunk in chunks]
-        for future in as_completed(futures):
-            for index, strategy in future.result():
-                finished(index, strategy)
-    order = sorted(results, key=lambda i: (not results[i].ok, results[i].total, i))
-    strategies = [results[i] for i in order]
-    rows = [{"rank": r, **s.row()} for r, s in enumerate(strategies)]
-    table = pl.DataFrame(rows)
-    return SearchResult(table=table, strategies=strategies)
+    problem = SearchProblem(robot, tool, goal, goal_mode, knots, transcription, seed, dict(ocp_options))
+    described = problem.description()
+    specs = [{"affordance": a, "functional": f, "grasp_roll": r, "problem": described} for a, f, r in combos]
+    with batch_folder(out) as folder:
+        report = run_batch(functools.partial(solve_strategy, problem), specs, folder,
+                           executor=executor, workers=workers, address=address, retry_failed=retry_failed,
+                           progress=progress, description=f"{robot.name} + {tool.name}")
+    found = [_strategy_of(record, problem) for record in report.records]
+    order = sorted(range(len(found)), key=lambda i: (not found[i].ok, found[i].total, i))
+    strategies = [found[i] for i in order]
+    table = pl.DataFrame([{"rank": r, **s.row()} for r, s in enumerate(strategies)])
+    return SearchResult(table=table, strategies=strategies, report=report)

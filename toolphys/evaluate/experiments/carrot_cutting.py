@@ -28,7 +28,12 @@ from pathlib import Path
 
 import numpy as np
 
-from toolphys.evaluate.experiments.settings import ExperimentSize, candidate_parts, strike_goal
+from toolphys.evaluate.experiments.settings import (
+    ExperimentSize,
+    batch_subfolder,
+    candidate_parts,
+    strike_goal,
+)
 
 __all__ = ["CarrotCutting", "carrot_cutting", "draw_carrot_cutting", "contact_angles", "VARIANTS"]
 
@@ -76,7 +81,8 @@ def _cheapest(strategies, max_blade_angle=None):
     return min(valid, key=lambda s: s.total) if valid else strategies[0]
 
 
-def carrot_cutting(*, speed: float = 1.0, size: ExperimentSize | None = None, executor=None, seed: int = 0,
+def carrot_cutting(*, speed: float = 1.0, size: ExperimentSize | None = None, out=None, executor: str = "serial",
+                   workers: int | None = None, address: str | None = None, seed: int = 0,
                    free_angles=FREE_ANGLES, max_blade_angle: float = math.radians(15.0)) -> CarrotCutting:
     """Plan the three cutting variants for each robot of ``size.robots`` (module docstring).
 
@@ -84,6 +90,9 @@ def carrot_cutting(*, speed: float = 1.0, size: ExperimentSize | None = None, ex
     free_angles : the ``d_tool`` (rad) the velocity-only plan chooses from.
     max_blade_angle : blade angle (rad) the oriented plan must meet when one of its strategies
         can (the shipped demonstrations cut below 15°).
+    out : folder of the searches, ``out/<robot>-knife-free-<d_tool>/``, ``-knife-oriented/``, ``-hammer/`` (resumable); None:
+        temporary folders.  executor, workers, address : where they run
+        (`toolphys.plan.strategy_search.search`).
     """
     import polars as pl
 
@@ -96,16 +105,19 @@ def carrot_cutting(*, speed: float = 1.0, size: ExperimentSize | None = None, ex
     rows, strategies = [], {}
     for name in size.robots:
         robot = load_robot(name)
-        common = dict(executor=executor, rolls=size.rolls, knots=size.knots, seed=seed, compile=size.compile)
+        common = dict(executor=executor, workers=workers, address=address, rolls=size.rolls, knots=size.knots,
+                      seed=seed, compile=size.compile)
         parts = candidate_parts(knife, size.max_parts)
         free = [s for d in free_angles
                 for s in search(robot, knife, strike_goal(robot, carrot, speed=speed, d_tool=d), affordances=parts,
-                                functionals=parts, **common).strategies]
+                                functionals=parts, out=batch_subfolder(out, f"{name}-knife-free-{d!r}"),
+                                **common).strategies]
         oriented = search(robot, knife, strike_goal(robot, carrot, speed=speed), affordances=parts,
-                          functionals=[knife.human_strike], **common).strategies
+                          functionals=[knife.human_strike], out=batch_subfolder(out, f"{name}-knife-oriented"),
+                          **common).strategies
         hparts = candidate_parts(hammer, size.max_parts)
         as_knife = search(robot, hammer, strike_goal(robot, carrot, speed=speed), affordances=hparts,
-                          functionals=hparts, **common).strategies
+                          functionals=hparts, out=batch_subfolder(out, f"{name}-hammer"), **common).strategies
         median_area = {t.name: float(np.median([p.area for p in t.parts])) for t in (knife, hammer)}
         for variant, found, tool in zip(VARIANTS, (free, oriented, as_knife), (knife, knife, hammer), strict=True):
             best = _cheapest(found, max_blade_angle if variant == VARIANTS[1] else None)

@@ -16,7 +16,7 @@ from pathlib import Path
 
 from toolphys.errors import ConfigError
 from toolphys.evaluate.experiments.human_strategies import human_strategies
-from toolphys.evaluate.experiments.settings import ExperimentSize
+from toolphys.evaluate.experiments.settings import ExperimentSize, batch_subfolder
 
 __all__ = ["HumanPlacement", "human_placement", "draw_human_placement", "DEFAULT_HEIGHTS", "DEFAULT_DISTANCES"]
 
@@ -48,7 +48,8 @@ class HumanPlacement:
 
 
 def human_placement(*, heights=DEFAULT_HEIGHTS, distances=DEFAULT_DISTANCES, tool: str = "hammer",
-                    robot: str = "human_arm", size: ExperimentSize | None = None, executor=None, seed: int = 0,
+                    robot: str = "human_arm", size: ExperimentSize | None = None, out=None, executor: str = "serial",
+                    workers: int | None = None, address: str | None = None, seed: int = 0,
                     verified: int = 0, progress=None) -> HumanPlacement:
     """Rank the person's strategy at every placement (module docstring).
 
@@ -56,8 +57,10 @@ def human_placement(*, heights=DEFAULT_HEIGHTS, distances=DEFAULT_DISTANCES, too
     ----------
     heights : table-top heights (m, world z), each above 0.  distances : walnut distances in
         front of the pelvis (m), each above 0.
-    tool, robot, size, executor, seed, verified : as for `human_strategies` (by default no
-        strategy is executed: the ranking by planned cost).
+    tool, robot, size, executor, workers, address, seed, verified : as for `human_strategies`
+        (by default no strategy is executed: the ranking by planned cost).
+    out : folder of the placements' batches, ``out/<height>-<distance>/`` each (resumable);
+        None: temporary folders.
     progress : optional callable ``progress(n_done, n_total)`` over the placements.
     """
     import numpy as np
@@ -74,7 +77,8 @@ def human_placement(*, heights=DEFAULT_HEIGHTS, distances=DEFAULT_DISTANCES, too
     lateral = float(own.target_position[1])
     rows, cells = [], [(h, d) for h in heights for d in distances]
     for i, (h, d) in enumerate(cells):
-        r = human_strategies(tool=tool, robot=robot, size=size, executor=executor, seed=seed, verified=verified,
+        r = human_strategies(tool=tool, robot=robot, size=size, out=batch_subfolder(out, f"{h!r}-{d!r}"),
+                             executor=executor, workers=workers, address=address, seed=seed, verified=verified,
                              workspace=Workspace(h, np.array([d, lateral, h])))
         valid = r.table.filter(pl.col("status") == "ok")
         human = valid.filter(pl.col("human_like")).head(1)

@@ -39,7 +39,7 @@ from pathlib import Path
 from toolphys.errors import ConfigError
 from toolphys.evaluate.experiments.settings import ExperimentSize, candidate_parts, strike_goal
 
-__all__ = ["HumanStrategies", "human_strategies", "draw_human_strategies", "persons_grasps", "effect_of",
+__all__ = ["HumanStrategies", "human_strategies", "draw_human_strategies", "persons_grasps",
            "CHEAPEST_MARGIN"]
 
 #: the person's strategy is "among the cheapest" when its total cost exceeds that of the cheapest
@@ -124,19 +124,11 @@ class HumanStrategies:
         return self.table.filter(pl.col("status") == "ok").height
 
 
-def effect_of(strategy, task: str, steps: int, target: str, seed: int, workspace) -> tuple[str | None, bool]:
-    """``(effect label, whether it is the task's success effect)`` of executing ``strategy`` on
-    ``task`` with ``target`` for ``steps`` steps, the task frame at ``workspace`` (a job for an
-    executor's worker)."""
-    from toolphys.evaluate.execution import execute
-
-    trial = execute(strategy, task, steps=steps, target=target, seed=seed, workspace=workspace)
-    return trial.effect, bool(trial.success)
-
-
 def human_strategies(*, tool: str = "hammer", robot: str = "human_arm", goal=None, n: int = 10,
-                     size: ExperimentSize | None = None, executor=None, seed: int = 0,
-                     workspace=None, task: str = "walnut", verified: int | None = None) -> HumanStrategies:
+                     size: ExperimentSize | None = None, out=None, executor: str = "serial",
+                     workers: int | None = None, address: str | None = None, seed: int = 0,
+                     workspace=None, task: str = "walnut", verified: int | None = None,
+                     progress=False) -> HumanStrategies:
     """Plan and rank every strategy of ``tool`` for the human arm (module docstring).
 
     Parameters
@@ -144,12 +136,15 @@ def human_strategies(*, tool: str = "hammer", robot: str = "human_arm", goal=Non
     tool, robot : names.  goal : `GoalSpec` (default `strike_goal` on the robot's walnut).
     n : strategies shown.  size : `ExperimentSize` (parts, rolls, knots, and whether the
         problems are solved as compiled C).
-    executor : concurrent.futures-style executor for the search (None: serial).
+    out : folder of the experiment's batches, resumable: ``search/`` (the strategies) and
+        ``executed/`` (the executions); None: temporary folders.
+    executor, workers, address : where the batches run (`toolphys.parallel.make_executor`).
     seed : IK seed.
     workspace : `toolphys.assets.types.Workspace`, where the table and the walnut are for the
         person (default: the robot's own); the default goal strikes its walnut.
     task : the task the strategies are executed on.  verified : how many of the cheapest valid
         strategies to execute (default ``size.verified``; 0: none).
+    progress : progress bars of the batches (as for `toolphys.batch.run_batch`).
     """
     import dataclasses
 
@@ -157,6 +152,7 @@ def human_strategies(*, tool: str = "hammer", robot: str = "human_arm", goal=Non
 
     from toolphys.assets import load_robot, load_target, load_tool
     from toolphys.assets.tool_parts import BACK_SUFFIX
+    from toolphys.evaluate.execution import workspace_spec
     from toolphys.plan import search
 
     size = size or ExperimentSize.full()
@@ -168,8 +164,9 @@ def human_strategies(*, tool: str = "hammer", robot: str = "human_arm", goal=Non
         arm = dataclasses.replace(arm, workspace=workspace)
     goal = goal or strike_goal(arm, load_target("walnut"))
     parts = candidate_parts(hammer, size.max_parts)
-    result = search(arm, hammer, goal, executor=executor, affordances=parts, functionals=parts, rolls=size.rolls,
-                    knots=size.knots, seed=seed, compile=size.compile)
+    batches = {"executor": executor, "workers": workers, "address": address, "progress": progress}
+    result = search(arm, hammer, goal, out=None if out is None else Path(out) / "search", affordances=parts,
+                    functionals=parts, rolls=size.rolls, knots=size.knots, seed=seed, compile=size.compile, **batches)
     table = result.table.with_columns(
         (pl.col("affordance").str.strip_suffix(BACK_SUFFIX).is_in(list(persons_grasps(hammer)))
          & (pl.col("functional") == hammer.human_strike)).alias("human_like")
@@ -177,8 +174,10 @@ def human_strategies(*, tool: str = "hammer", robot: str = "human_arm", goal=Non
     valid = table.filter(pl.col("status") == "ok").with_row_index("valid_rank")
     human = valid.filter(pl.col("human_like"))
     human_rank = int(human["valid_rank"][0]) if human.height else None
-    table, effective_rank, verified = _verify(table, valid.head(verified), result.strategies, task,
-                                              (size.steps, size.target, seed, arm.workspace), executor)
+    execution = {"task": task, "seed": seed, "steps": size.steps, "target": size.target,
+                 "workspace": workspace_spec(arm.workspace)}
+    table, effective_rank, verified = _verify(table, valid.head(verified), result.strategies, execution,
+                                              None if out is None else Path(out) / "executed", batches)
     shown = table.filter(pl.col("status") == "ok").head(n)
     if human.height and human_rank >= n:
         shown = pl.concat([shown, table.filter(pl.col("status") == "ok").filter(pl.col("human_like")).head(1)])
@@ -186,18 +185,23 @@ def human_strategies(*, tool: str = "hammer", robot: str = "human_arm", goal=Non
                            goal=goal, verified=verified, effective_rank=effective_rank)
 
 
-def _verify(table, cheapest, strategies, task, jobs, executor):
-    """Execute the ``cheapest`` rows' strategies (`effect_of` with ``jobs = (steps, target, seed,
-    workspace)``); the table with ``effect`` and ``produces_effect``, the person's rank among
-    those producing the effect, and how many were executed."""
+def _verify(table, cheapest, strategies, execution: dict, out, batches: dict):
+    """Execute the ``cheapest`` rows' strategies, one `toolphys.evaluate.execution.execution_trial`
+    each (``execution``: its task, seed, steps, target and workspace) in a batch in ``out``; the
+    table with ``effect`` and ``produces_effect``, the person's rank among those producing the
+    effect, and how many were executed. A trial that failed counts as not producing the effect."""
     import polars as pl
+
+    from toolphys.batch import batch_folder, run_batch
+    from toolphys.evaluate.execution import execution_trial
 
     by_key = {(s.affordance, s.functional, s.grasp_roll): s for s in strategies}
     chosen = [by_key[(r["affordance"], r["functional"], r["grasp_roll"])] for r in cheapest.iter_rows(named=True)]
-    if executor is None:
-        outcomes = [effect_of(s, task, *jobs) for s in chosen]
-    else:
-        outcomes = [f.result() for f in [executor.submit(effect_of, s, task, *jobs) for s in chosen]]
+    specs = [{**execution, "strategy": s.to_dict()} for s in chosen]
+    with batch_folder(out) as folder:
+        report = run_batch(execution_trial, specs, folder, description="executing the cheapest", **batches)
+    outcomes = [(r.result["effect"], bool(r.result["success"])) if r.status == "ok" else (None, False)
+                for r in report.records]
     executed = pl.DataFrame({"rank": cheapest["rank"], "effect": [e for e, _ in outcomes],
                              "produces_effect": [ok for _, ok in outcomes]},
                             schema={"rank": table.schema["rank"], "effect": pl.String, "produces_effect": pl.Boolean})

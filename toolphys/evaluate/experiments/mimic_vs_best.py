@@ -12,7 +12,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from toolphys.evaluate.experiments.settings import ExperimentSize, candidate_parts, strike_goal
+from toolphys.evaluate.experiments.settings import (
+    ExperimentSize,
+    batch_subfolder,
+    candidate_parts,
+    strike_goal,
+)
 
 __all__ = ["MimicVsBest", "mimic_vs_best", "draw_mimic_vs_best", "mimicked_demo"]
 
@@ -61,14 +66,19 @@ def _row(robot, planner, strategy):
 
 
 def mimic_vs_best(*, tool: str = "hammer", goals: dict | None = None, size: ExperimentSize | None = None,
-                  demo=None, executor=None, seed: int = 0, searches: dict | None = None) -> MimicVsBest:
+                  demo=None, out=None, executor: str = "serial", workers: int | None = None,
+                  address: str | None = None, seed: int = 0, searches: dict | None = None,
+                  progress=False) -> MimicVsBest:
     """Mimic baseline versus the searched best, per robot of ``size.robots`` (module docstring).
 
     Parameters
     ----------
     tool : tool name.  goals : ``{robot: GoalSpec}`` (default `strike_goal` on each workspace's
         walnut).  size : `ExperimentSize`.  demo : the `Demonstration` mimicked (default
-        `mimicked_demo`).  executor : for the searches.  seed : IK seed.
+        `mimicked_demo`).  seed : IK seed.
+    out : folder of the searches, ``out/search-<robot>/`` (resumable); None: temporary folders.
+    executor, workers, address, progress : where the searches run and their progress bars
+        (`toolphys.plan.strategy_search.search`).
     searches : ``{robot: SearchResult}`` already computed for these goals (reused, not redone).
     """
     import polars as pl
@@ -92,8 +102,9 @@ def mimic_vs_best(*, tool: str = "hammer", goals: dict | None = None, size: Expe
         found = (searches or {}).get(name)
         if found is None:
             parts = candidate_parts(hammer, size.max_parts)
-            found = search(robot, hammer, goal, executor=executor, affordances=parts, functionals=parts,
-                           rolls=size.rolls, knots=size.knots, seed=seed, compile=size.compile)
+            found = search(robot, hammer, goal, out=batch_subfolder(out, f"search-{name}"), executor=executor,
+                           workers=workers, address=address, progress=progress, affordances=parts,
+                           functionals=parts, rolls=size.rolls, knots=size.knots, seed=seed, compile=size.compile)
         done[name] = found
         best = found.strategies[0]
         strategies[(name, "best")] = best

@@ -95,9 +95,9 @@ def reproduce(out, size: ExperimentSize | None = None, *, executor: str = "local
     goals : ``{robot: GoalSpec}`` for the walnut experiments (default the strike goal,
     `toolphys.evaluate.experiments.settings.strike_goal`).
     """
+    from toolphys.batch import write_atomic
     from toolphys.evaluate import experiments as ex
     from toolphys.evaluate.report import write_report
-    from toolphys.parallel import make_executor
 
     start = time.perf_counter()
     size = size or ExperimentSize.full()
@@ -107,42 +107,43 @@ def reproduce(out, size: ExperimentSize | None = None, *, executor: str = "local
     draw = {"human_strategies": ex.draw_human_strategies, "mimic_vs_best": ex.draw_mimic_vs_best,
             "unconventional_tools": ex.draw_unconventional_tools, "carrot_cutting": ex.draw_carrot_cutting,
             "success_rates": ex.draw_success_rates}
-    with make_executor(executor, workers=workers, address=address) as pool:
-        def run(key):
-            if key == "human_strategies":
-                return ex.human_strategies(size=size, executor=pool, seed=seed)
-            if key == "mimic_vs_best":
-                return ex.mimic_vs_best(goals=goals, size=size, executor=pool, seed=seed)
-            if key == "unconventional_tools":
-                best = results["mimic_vs_best"]
-                searches = {(r, "hammer"): found for r, found in best.searches.items() if "hammer" in size.tools}
-                return ex.unconventional_tools(goals=best.goals, size=size, executor=pool, seed=seed, searches=searches,
-                                             progress=progress)
-            if key == "carrot_cutting":
-                return ex.carrot_cutting(size=size, executor=pool, seed=seed)
-            best = results["mimic_vs_best"]
-            given = {(r, "in_ocp"): best.strategies[(r, "best")] for r in size.robots}
-            return ex.success_rates(out=out / "success_rates", goals=best.goals, size=size, executor=executor,
-                                    workers=workers, address=address, seed=seed, strategies=given, progress=progress)
+    batches = {"executor": executor, "workers": workers, "address": address}
 
-        for i, key in enumerate(EXPERIMENTS, 1):
-            cache = out / f"{key}.pkl"
-            t = time.perf_counter()
-            if cache.is_file() and key != "success_rates":
-                results[key] = pickle.loads(cache.read_bytes())
-                resumed.append(key)
-                log(f"[{i}/5] {key}: loaded from {cache}")
-            else:
-                resumable = key == "success_rates"
-                try:
-                    results[key] = run(key)
-                finally:
-                    if resumable or key in results:
-                        elapsed = time.perf_counter() - t
-                        record_timing(out, key, elapsed, accumulate=resumable)
-                cache.write_bytes(pickle.dumps(_strip(results[key])))
-                log(f"[{i}/5] {key}: done in {elapsed:.1f} s")
-            figures[key] = draw[key](results[key], out / f"{key}.png")
+    def run(key):
+        where = {"out": out / key, **batches}
+        if key == "human_strategies":
+            return ex.human_strategies(size=size, seed=seed, progress=progress, **where)
+        if key == "mimic_vs_best":
+            return ex.mimic_vs_best(goals=goals, size=size, seed=seed, progress=progress, **where)
+        if key == "unconventional_tools":
+            best = results["mimic_vs_best"]
+            searches = {(r, "hammer"): found for r, found in best.searches.items() if "hammer" in size.tools}
+            return ex.unconventional_tools(goals=best.goals, size=size, seed=seed, searches=searches,
+                                           progress=progress, **where)
+        if key == "carrot_cutting":
+            return ex.carrot_cutting(size=size, seed=seed, **where)
+        best = results["mimic_vs_best"]
+        given = {(r, "in_ocp"): best.strategies[(r, "best")] for r in size.robots}
+        return ex.success_rates(goals=best.goals, size=size, seed=seed, strategies=given, progress=progress, **where)
+
+    for i, key in enumerate(EXPERIMENTS, 1):
+        cache = out / f"{key}.pkl"
+        t = time.perf_counter()
+        if cache.is_file() and key != "success_rates":
+            results[key] = pickle.loads(cache.read_bytes())
+            resumed.append(key)
+            log(f"[{i}/5] {key}: loaded from {cache}")
+        else:
+            resumable = key == "success_rates"
+            try:
+                results[key] = run(key)
+            finally:
+                if resumable or key in results:
+                    elapsed = time.perf_counter() - t
+                    record_timing(out, key, elapsed, accumulate=resumable)
+            write_atomic(cache, pickle.dumps(_strip(results[key])))
+            log(f"[{i}/5] {key}: done in {elapsed:.1f} s")
+        figures[key] = draw[key](results[key], out / f"{key}.png")
     duration = time.perf_counter() - start
     timings = stored_timings(out)
     report = write_report(out, results, figures=figures, duration=duration, timings=timings, size=size,

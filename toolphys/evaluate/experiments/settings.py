@@ -18,7 +18,7 @@ import numpy as np
 
 from toolphys.errors import ConfigError
 
-__all__ = ["ExperimentSize", "strike_goal", "candidate_parts", "target_top", "DEFAULT_STRIKE_SPEED"]
+__all__ = ["ExperimentSize", "strike_goal", "candidate_parts", "target_top", "batch_subfolder", "DEFAULT_STRIKE_SPEED"]
 
 #: m/s: the middle of the shipped walnut demonstrations' "cracked" band (1.5–3.5 m/s), used
 #: when no learned goal is given
@@ -82,6 +82,14 @@ class ExperimentSize:
 
     def to_dict(self) -> dict:
         return {k: list(v) if isinstance(v, tuple) else v for k, v in asdict(self).items()}
+
+
+def batch_subfolder(out, *names: str):
+    """``out/names…``, the folder of one of an experiment's batches; None (a temporary folder,
+    `toolphys.batch.batch_folder`) when the experiment has no ``out``."""
+    from pathlib import Path
+
+    return None if out is None else Path(out).joinpath(*names)
 
 
 def candidate_parts(tool, max_parts: int | None) -> list[str]:

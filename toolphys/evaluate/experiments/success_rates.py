@@ -20,7 +20,7 @@ goal for any part is the Fig. 7 question, where there is no demonstrated part.
 Each strategy is executed ``size.trials`` times (`toolphys.evaluate.execution`) with the walnut's
 Young's modulus and fracture strain drawn independently in ``±size.randomize`` around their
 nominal values (`toolphys.evaluate.dataset.randomize_material`, one seed per trial), through the
-resumable batch runner (`toolphys.evaluate.batch.run_batch`): a trial is written to
+resumable batch runner (`toolphys.batch.run_batch`): a trial is written to
 ``out/trials/KEY.json`` when it finishes and skipped when run again. A strategy that is not
 ``ok`` is not executable: its trials are counted, shown as not executable, never simulated. A
 simulation that fails counts as a failure, with its error kept.
@@ -40,6 +40,7 @@ from pathlib import Path
 
 from toolphys.evaluate.experiments.settings import (
     ExperimentSize,
+    batch_subfolder,
     candidate_parts,
     strike_goal,
     target_top,
@@ -94,12 +95,15 @@ class SuccessRates:
         return float(row["rate"][0])
 
 
-def plan_strategies(robot, *, goal, size: ExperimentSize, executor=None, seed: int = 0, demo=None,
+def plan_strategies(robot, *, goal, size: ExperimentSize, out=None, executor: str = "serial",
+                    workers: int | None = None, address: str | None = None, seed: int = 0, demo=None,
                     best: dict | None = None, planners=PLANNERS) -> dict:
     """The strategies of ``planners`` for one robot: ``{planner: Strategy}`` (module docstring).
 
     ``best`` may hold strategies already planned for this goal, ``{planner: Strategy}``; they are
-    kept, except ours when they strike with another part than the demonstrations'.
+    kept, except ours when they strike with another part than the demonstrations'. Our searches
+    run on ``executor`` / ``workers`` / ``address`` into ``out/search-<goal mode>/`` (resumable;
+    None: temporary folders).
     """
     import numpy as np
 
@@ -111,30 +115,29 @@ def plan_strategies(robot, *, goal, size: ExperimentSize, executor=None, seed: i
     walnut = load_target(size.target)
     planner = Planner(robot, knots=size.knots, compile=size.compile)
     centre = robot.workspace.target_position + np.array([0.0, 0.0, 0.5 * target_top(walnut)])
-    out = {p: s for p, s in (best or {}).items()
-           if p in planners and (p in ("kinematic", "mimic") or s.functional == hammer.human_strike)}
-    if "kinematic" in planners and "kinematic" not in out:
-        out["kinematic"] = kinematic_planner(robot, hammer, centre, knots=size.knots, planner=planner, seed=seed)
-    if "mimic" in planners and "mimic" not in out:
-        out["mimic"] = mimic_human(robot, hammer, demo or mimicked_demo(), goal=goal, knots=size.knots, planner=planner)
+    planned = {p: s for p, s in (best or {}).items()
+               if p in planners and (p in ("kinematic", "mimic") or s.functional == hammer.human_strike)}
+    if "kinematic" in planners and "kinematic" not in planned:
+        planned["kinematic"] = kinematic_planner(robot, hammer, centre, knots=size.knots, planner=planner, seed=seed)
+    if "mimic" in planners and "mimic" not in planned:
+        planned["mimic"] = mimic_human(robot, hammer, demo or mimicked_demo(), goal=goal, knots=size.knots,
+                                       planner=planner)
     parts = candidate_parts(hammer, size.max_parts)
-    for mode in (m for m in ("two_step", "in_ocp") if m in planners and m not in out):
-        out[mode] = search(robot, hammer, goal, executor=executor, affordances=parts, functionals=[hammer.human_strike],
-                           rolls=size.rolls, goal_mode=mode, knots=size.knots, seed=seed,
-                           compile=size.compile).strategies[0]
-    return out
+    for mode in (m for m in ("two_step", "in_ocp") if m in planners and m not in planned):
+        planned[mode] = search(robot, hammer, goal, out=batch_subfolder(out, f"search-{mode}"), executor=executor,
+                               workers=workers, address=address, affordances=parts,
+                               functionals=[hammer.human_strike], rolls=size.rolls, goal_mode=mode, knots=size.knots,
+                               seed=seed, compile=size.compile).strategies[0]
+    return planned
 
 
 def execute_trial(spec: dict, *, strategies: Path) -> dict:
     """Batch job: execute ``strategies/<spec['strategy']>`` with the spec's material and seed;
     returns the `Trial` as a dict (top level, picklable)."""
-    from toolphys.evaluate.execution import execute
+    from toolphys.evaluate.execution import execute_spec
     from toolphys.plan.strategy import Strategy
 
-    strategy = Strategy.load(Path(strategies) / spec["strategy"])
-    trial = execute(strategy, spec["task"], material=spec["material"], seed=spec["seed"], steps=spec["steps"],
-                    target=spec["target"])
-    return trial.to_dict()
+    return execute_spec(Strategy.load(Path(strategies) / spec["strategy"]), spec)
 
 
 def _trial_specs(robot: str, planner: str, strategy_file: str, size: ExperimentSize, seed: int, nominal) -> list[dict]:
@@ -156,7 +159,7 @@ def success_rates(*, out, goals: dict | None = None, size: ExperimentSize | None
 
     Parameters
     ----------
-    out : batch folder (``strategies/``, ``trials/``).
+    out : batch folder (``searches/<robot>/``, ``strategies/``, ``trials/``).
     goals : ``{robot: GoalSpec}`` of ours and the mimic (default `strike_goal` on each walnut).
     size : `ExperimentSize`.  executor, workers, address : `toolphys.parallel.make_executor`.
     seed : seeds the trials' materials.
@@ -171,8 +174,8 @@ def success_rates(*, out, goals: dict | None = None, size: ExperimentSize | None
 
     from toolphys.assets import load_robot, load_target
     from toolphys.assets.task import load_task
+    from toolphys.batch import run_batch
     from toolphys.errors import ConfigError
-    from toolphys.evaluate.batch import run_batch
 
     unknown = [p for p in planners if p not in PLANNERS]
     if unknown or not planners:
@@ -191,7 +194,8 @@ def success_rates(*, out, goals: dict | None = None, size: ExperimentSize | None
         robot = load_robot(name)
         goal = goals.setdefault(name, strike_goal(robot, load_target("walnut")))
         best = {planner: given[(name, planner)] for planner in PLANNERS if (name, planner) in given}
-        planned = plan_strategies(robot, goal=goal, size=size, seed=seed, best=best, planners=planners)
+        planned = plan_strategies(robot, goal=goal, size=size, out=out / "searches" / name, executor=executor,
+                                  workers=workers, address=address, seed=seed, best=best, planners=planners)
         for planner in (p for p in PLANNERS if p in planners):
             strategy = planned[planner]
             plans[(name, planner)] = strategy

@@ -12,7 +12,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from toolphys.evaluate.experiments.settings import ExperimentSize, candidate_parts, strike_goal
+from toolphys.evaluate.experiments.settings import (
+    ExperimentSize,
+    batch_subfolder,
+    candidate_parts,
+    strike_goal,
+)
 
 __all__ = ["UnconventionalTools", "unconventional_tools", "draw_unconventional_tools"]
 
@@ -43,12 +48,15 @@ class UnconventionalTools:
         return ranking[: ranking.index(reference)] if reference in ranking else []
 
 
-def unconventional_tools(*, goals: dict | None = None, size: ExperimentSize | None = None, executor=None,
+def unconventional_tools(*, goals: dict | None = None, size: ExperimentSize | None = None, out=None,
+                         executor: str = "serial", workers: int | None = None, address: str | None = None,
                          seed: int = 0, searches: dict | None = None, progress: bool = False) -> UnconventionalTools:
     """Search every object of ``size.tools`` for each robot of ``size.robots`` (module docstring).
 
     ``searches`` may hold ``{(robot, tool): SearchResult}`` already computed for these goals.
-    ``progress`` shows a bar over the (robot, object) searches.
+    ``progress`` shows a bar over the (robot, object) searches. ``out``: folder of the searches,
+    ``out/search-<robot>-<object>/`` (resumable; None: temporary folders); ``executor``,
+    ``workers``, ``address``: where they run (`toolphys.plan.strategy_search.search`).
     """
     import polars as pl
     from tqdm import tqdm
@@ -71,8 +79,10 @@ def unconventional_tools(*, goals: dict | None = None, size: ExperimentSize | No
             if key not in done:
                 tool = load_tool(tool_name)
                 parts = candidate_parts(tool, size.max_parts)
-                done[key] = search(robot, tool, goal, executor=executor, affordances=parts, functionals=parts,
-                                   rolls=size.rolls, knots=size.knots, seed=seed, compile=size.compile)
+                done[key] = search(robot, tool, goal, out=batch_subfolder(out, f"search-{robot_name}-{tool_name}"),
+                                   executor=executor, workers=workers, address=address, affordances=parts,
+                                   functionals=parts, rolls=size.rolls, knots=size.knots, seed=seed,
+                                   compile=size.compile)
             bar.update()
             found = done[key]
             best = found.strategies[0].row()

@@ -51,8 +51,8 @@ def regeneration_command(args) -> str:
 
 
 def run(args) -> int:
+    from toolphys.batch import run_batch, write_atomic
     from toolphys.errors import ConfigError
-    from toolphys.evaluate.batch import run_batch, write_atomic
     from toolphys.evaluate.dataset import dataset_specs, dataset_trial, write_dataset
 
     if args.limit is not None and args.limit < 1:

@@ -3,7 +3,8 @@
 Repeats Fig. 4 (`toolphys.evaluate.experiments.human_strategies`) at every table height and
 walnut distance given (`toolphys.evaluate.experiments.human_placement`) and writes
 ``placement.csv`` (one row per placement) and ``placement.png`` (the person's rank as a heat map)
-into ``--out``.
+into ``--out``; each placement's search goes to ``--out/placements/<height>-<distance>/`` as it is
+solved, so a run again into the same ``--out`` solves only what is missing.
 """
 
 from __future__ import annotations
@@ -39,7 +40,6 @@ def run(args) -> int:
     from tqdm import tqdm
 
     from toolphys.evaluate.experiments import ExperimentSize, draw_human_placement, human_placement
-    from toolphys.parallel import make_executor
 
     size = ExperimentSize.quick() if args.quick else ExperimentSize.full()
     out = args.out or Path("runs") / f"placement-{time.strftime('%Y%m%d-%H%M%S')}"
@@ -50,9 +50,9 @@ def run(args) -> int:
         bar.update(done - bar.n)
 
     started = time.perf_counter()
-    with make_executor(args.executor, workers=args.workers, address=args.address) as executor:
-        result = human_placement(heights=args.heights, distances=args.distances, size=size, executor=executor,
-                                 seed=args.seed, verified=args.verified, progress=progress)
+    result = human_placement(heights=args.heights, distances=args.distances, size=size, out=out / "placements",
+                             executor=args.executor, workers=args.workers, address=args.address, seed=args.seed,
+                             verified=args.verified, progress=progress)
     bar.close()
     result.table.write_csv(out / "placement.csv")
     figure = draw_human_placement(result, out / "placement.png")

@@ -1,10 +1,10 @@
 """``python -m toolphys.run plan``: search every strategy of a tool for a robot and a goal.
 
-Outputs in ``--out``: ``settings.json`` and ``goal.json`` (what was asked), ``strategies/`` (each
-strategy as it finishes, written atomically by `toolphys.plan.save_strategy`),
+Outputs in ``--out``: ``settings.json`` and ``goal.json`` (what was asked), ``search/trials/``
+(each strategy's record as it is solved: the search is a `toolphys.batch.run_batch` batch),
 ``strategies.parquet`` / ``.csv`` (the ranked table), ``best.json`` + ``best.parquet`` (the best
 trajectory) and ``plan.rrd`` (its recording).
-Re-running with the same ``--out`` and settings skips the strategies already in ``strategies/``.
+Re-running with the same ``--out`` and settings solves only the strategies not yet in ``search/``.
 """
 
 from __future__ import annotations
@@ -58,12 +58,10 @@ def default_goal(robot, speed: float = 3.0, height: float = 0.03):
 
 def run(args) -> int:
     import polars as pl
-    from tqdm import tqdm
 
     from toolphys.assets import load_robot, load_tool
     from toolphys.goal import GoalSpec
-    from toolphys.parallel import make_executor
-    from toolphys.plan import build_vkc, load_strategies, save_strategy, search
+    from toolphys.plan import build_vkc, search
     from toolphys.record.plan import record_strategy
 
     robot = load_robot(args.robot, ee_frame=args.ee_frame)
@@ -75,25 +73,14 @@ def run(args) -> int:
                 "transcription": args.transcription, "goal_mode": args.goal_mode, "seed": args.seed}
     _check_resume(out, settings)
     goal.save(out / "goal.json")
-    folder = out / "strategies"
-    known = load_strategies(folder)
-    if known:
-        print(f"resuming: {len(known)} strategies already in {folder}")
     rolls = tuple(2 * math.pi * k / args.rolls for k in range(args.rolls))
-    bar = tqdm(desc=f"{robot.name} + {tool.name}", unit="strategy")
-
-    def progress(done, total):
-        bar.total = total
-        bar.n = done
-        bar.refresh()
-
-    with make_executor(args.executor, workers=args.workers, address=args.address) as executor:
-        result = search(robot, tool, goal, executor=executor, affordances=args.affordances,
-                        functionals=args.functionals, rolls=rolls, goal_mode=args.goal_mode, knots=args.knots,
-                        band_backs=not args.one_side,
-                        transcription=args.transcription, seed=args.seed, progress=progress, known=known,
-                        on_result=lambda strategy: save_strategy(strategy, folder), compile=args.compile)
-    bar.close()
+    result = search(robot, tool, goal, out=out / "search", executor=args.executor, workers=args.workers,
+                    address=args.address, affordances=args.affordances, functionals=args.functionals, rolls=rolls,
+                    goal_mode=args.goal_mode, knots=args.knots, band_backs=not args.one_side,
+                    transcription=args.transcription, seed=args.seed, progress=True, compile=args.compile)
+    if result.report.skipped:
+        print(f"resumed: {result.report.skipped} of {len(result.strategies)} strategies were already solved in "
+              f"{out / 'search'}")
     table = result.table
     table.write_parquet(out / "strategies.parquet")
     table.write_csv(out / "strategies.csv")

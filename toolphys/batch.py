@@ -24,6 +24,7 @@ One folder holds one batch run at a time.
 from __future__ import annotations
 
 import concurrent.futures as cf
+import contextlib
 import hashlib
 import json
 import os
@@ -49,6 +50,7 @@ __all__ = [
     "load_records",
     "record_path",
     "write_atomic",
+    "batch_folder",
     "TRIALS_DIR",
 ]
 
@@ -193,6 +195,17 @@ def write_atomic(path: Path, data: bytes) -> None:
         os.close(folder)
 
 
+@contextlib.contextmanager
+def batch_folder(out):
+    """A batch's folder: ``out`` as a `Path`, or, when ``out`` is None, a new temporary folder,
+    removed with what it holds when the ``with`` block ends (a batch nobody resumes)."""
+    if out is not None:
+        yield Path(out)
+        return
+    with tempfile.TemporaryDirectory(prefix="toolphys-batch-") as scratch:
+        yield Path(scratch)
+
+
 def record_path(out: Path, key: str) -> Path:
     """Where the record of trial ``key`` lives: ``out/trials/KEY.json``."""
     return Path(out) / TRIALS_DIR / f"{key}.json"
@@ -291,10 +304,30 @@ def _worker_lost_errors() -> tuple[type[BaseException], ...]:
     return tuple(errors)
 
 
-def _progress(total: int, initial: int, description: str, enabled: bool):
+class _CallbackProgress:
+    """A progress bar that reports to ``callback(done, total)`` (a notebook's own bar, say)."""
+
+    def __init__(self, callback, total: int, initial: int):
+        self.callback, self.total, self.n = callback, total, initial
+        callback(initial, total)
+
+    def update(self, n: int) -> None:
+        self.n += n
+        self.callback(self.n, self.total)
+
+    def set_postfix(self, **_) -> None:
+        """Failures and restarts show only on the terminal bar."""
+
+    def close(self) -> None:
+        """Nothing to release."""
+
+
+def _progress(total: int, initial: int, description: str, progress):
+    if callable(progress):
+        return _CallbackProgress(progress, total, initial)
     from tqdm import tqdm
 
-    return tqdm(total=total, initial=initial, desc=description, unit="trial", disable=not enabled,
+    return tqdm(total=total, initial=initial, desc=description, unit="trial", disable=not progress,
                 dynamic_ncols=True, smoothing=0.1)
 
 
@@ -320,7 +353,7 @@ def run_batch(
     workers: int | None = None,
     address: str | None = None,
     retry_failed: bool = False,
-    progress: bool = True,
+    progress=True,
     description: str = "trials",
     worker_restarts: int = 2,
 ) -> BatchReport:
@@ -334,7 +367,8 @@ def run_batch(
     out : the batch's folder; records go to ``out/trials/KEY.json``.
     executor, workers, address : passed to `toolphys.parallel.make_executor`.
     retry_failed : run again the trials whose record says ``failed``.
-    progress : show a progress bar (trials done, failures, time left) on stderr.
+    progress : show a progress bar (trials done, failures, time left) on stderr; or a callable
+        ``progress(done, total)`` called as trials finish (no bar).
     description : the progress bar's label.
     worker_restarts : how many times a broken executor (a worker process died) is replaced and
         the unfinished trials resubmitted; past that they are recorded as failed.

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.evaluate.batch_trials import (
+from tests.batch_trials import (
     calls_of,
     counted_trial,
     doomed_trial,
@@ -23,7 +23,7 @@ from tests.evaluate.batch_trials import (
 )
 from tests.extras import require_extra
 from toolphys import ConfigError, EvaluationError
-from toolphys.evaluate.batch import (
+from toolphys.batch import (
     TrialRecord,
     load_records,
     record_path,
@@ -33,7 +33,7 @@ from toolphys.evaluate.batch import (
     write_atomic,
 )
 
-REPO = Path(__file__).resolve().parents[2]
+REPO = Path(__file__).resolve().parents[1]
 
 
 def _results(report):
@@ -78,7 +78,7 @@ def test_serial_batch_writes_one_record_per_trial_and_resumes(tmp_path):
     assert sorted(os.listdir(tmp_path / "trials")) == sorted(p.name for p in paths)
     on_disk = TrialRecord.from_json(paths[3].read_text())
     assert on_disk == report.records[3]
-    assert on_disk.trial == "tests.evaluate.batch_trials:square_trial"
+    assert on_disk.trial == "tests.batch_trials:square_trial"
 
     mtimes = [p.stat().st_mtime_ns for p in paths]
     again = run_batch(square_trial, [*specs, {"x": 5}], tmp_path, executor="serial", progress=False)
@@ -175,8 +175,8 @@ def test_a_worker_dying_every_time_ends_as_a_recorded_failure(tmp_path):
 _DRIVER = textwrap.dedent(
     """
     import sys
-    from tests.evaluate.batch_trials import counted_trial
-    from toolphys.evaluate.batch import run_batch
+    from tests.batch_trials import counted_trial
+    from toolphys.batch import run_batch
 
     out, calls, n = sys.argv[1], sys.argv[2], int(sys.argv[3])
     sleep = float(sys.argv[4]) if len(sys.argv) > 4 else 0.3

@@ -6,7 +6,7 @@ import signal
 import time
 from pathlib import Path
 
-from toolphys.evaluate.batch import trial_key
+from toolphys.batch import trial_key
 
 
 def square_trial(spec):
