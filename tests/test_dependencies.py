@@ -22,7 +22,7 @@ EXTRAS = ("dev", "cluster")
 
 
 def _imports(folder):
-    """(file, top-level name, lazy) for every absolute import in the folder's Python files; lazy
+    """(file, module name, lazy) for every absolute import in the folder's Python files; lazy
     when it sits in a function or a ``try`` (an optional backend behind a guarded import)."""
     found = []
 
@@ -30,9 +30,9 @@ def _imports(folder):
         for child in ast.iter_child_nodes(node):
             inner = lazy or isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Try))
             if isinstance(child, ast.Import):
-                found.extend((file, a.name.split(".")[0], lazy) for a in child.names)
+                found.extend((file, a.name, lazy) for a in child.names)
             elif isinstance(child, ast.ImportFrom) and child.level == 0:
-                found.append((file, child.module.split(".")[0], lazy))
+                found.append((file, child.module, lazy))
             visit(child, file, inner)
 
     for file in sorted((ROOT / folder).rglob("*.py")):
@@ -41,22 +41,40 @@ def _imports(folder):
 
 
 @cache
-def _distribution(top_level):
-    spec = importlib.util.find_spec(top_level)
-    if spec is None:  # not installed (an extra left out): its import name stands for it
-        return canonicalize_name(top_level)
+def _distributions(module):
+    """The distributions that may provide ``module``: its owner; for a namespace package, which
+    several distributions fill (``mpl_toolkits``), the owner of the imported submodule, or of any
+    file inside it when the namespace itself is imported; an uninstalled package (an extra left
+    out) by its import name; empty for a module of no distribution."""
+    top = module.split(".")[0]
+    spec = importlib.util.find_spec(top)
+    if spec is None:
+        return frozenset({canonicalize_name(top)})
+    if spec.origin is None and module != top:
+        try:
+            spec = importlib.util.find_spec(module)
+        except ModuleNotFoundError:
+            spec = None
+        if spec is None:
+            return frozenset({canonicalize_name(top)})
     if spec.origin is not None:
-        return owner(spec.origin)
-    # a namespace package (mpl_toolkits): the distributions of the files inside it
-    owners = {owner(str(f)) for d in spec.submodule_search_locations for f in Path(d).rglob("*.py")}
-    return min(owners - {None}, default=None)
+        return frozenset({owner(spec.origin)} - {None})
+    return frozenset({owner(str(f)) for d in spec.submodule_search_locations for f in Path(d).rglob("*.py")} - {None})
 
 
 def _third_party(folder):
-    """(file, distribution, lazy) of every import of an installed third-party package."""
+    """(file, distributions, lazy) of every import of a third-party package (`_distributions`)."""
     own = {"toolphys", "tests", *LIBRARY}
-    return [(file, _distribution(name), lazy) for file, name, lazy in _imports(folder)
-            if name not in own and not is_stdlib(name) and _distribution(name) is not None]
+    found = []
+    for file, name, lazy in _imports(folder):
+        top = name.split(".")[0]
+        if top not in own and not is_stdlib(top) and _distributions(name):
+            found.append((file, _distributions(name), lazy))
+    return found
+
+
+def _shown(distributions):
+    return " or ".join(sorted(distributions))
 
 
 def _names(requirements):
@@ -68,17 +86,17 @@ def test_the_library_imports_only_declared_dependencies_and_extras_only_lazily()
     extras = _names(declared(EXTRAS))
     wrong = []
     for folder in LIBRARY:
-        for file, dist, lazy in _third_party(folder):
-            if dist not in dependencies and not (lazy and dist in extras):
-                wrong.append(f"{file} imports {dist}" + ("" if lazy else " at module level"))
+        for file, dists, lazy in _third_party(folder):
+            if not dists & dependencies and not (lazy and dists & extras):
+                wrong.append(f"{file} imports {_shown(dists)}" + ("" if lazy else " at module level"))
     assert not wrong, ("undeclared in [project] dependencies (an extra's package may only be "
                        "imported inside a function or try): " + "; ".join(sorted(set(wrong))))
 
 
 def test_tests_scripts_and_notebooks_import_only_declared_packages():
     allowed = _names(declared(EXTRAS))
-    wrong = sorted({f"{file} imports {dist}" for folder in USERS for file, dist, _ in _third_party(folder)
-                    if dist not in allowed})
+    wrong = sorted({f"{file} imports {_shown(dists)}" for folder in USERS for file, dists, _ in _third_party(folder)
+                    if not dists & allowed})
     assert not wrong, "declare in pyproject.toml's dependencies or dev/cluster extras: " + "; ".join(wrong)
 
 
@@ -117,3 +135,11 @@ def test_a_package_no_declaration_reaches_is_reported():
     files = {"numpy": numpy.__file__, "pytest": pytest.__file__}
     assert undeclared(files, declared()) == {"pytest": "pytest"}
     assert undeclared(files, declared(EXTRAS)) == {}
+
+
+def test_a_namespace_package_is_owned_by_the_distribution_of_the_submodule_imported():
+    """``mpl_toolkits`` is a namespace several distributions may fill; ``mpl_toolkits.mplot3d``
+    is matplotlib's."""
+    assert _distributions("mpl_toolkits.mplot3d") == {"matplotlib"}
+    assert "matplotlib" in _distributions("mpl_toolkits")
+    assert _distributions("no_such_package_anywhere.sub") == {"no-such-package-anywhere"}

@@ -4,8 +4,17 @@ import numpy as np
 import pytest
 import trimesh
 
+from tests.reproducibility import assert_reproduced
 from toolphys import AssetError
-from toolphys.assets import list_targets, load_material, load_target
+from toolphys.assets import (
+    TARGET_SHAPES,
+    build_target,
+    list_targets,
+    load_material,
+    load_target,
+    target_surface,
+)
+from toolphys.assets.target_shapes import DEFAULT_MATERIALS
 from toolphys.assets.targets import save_target, tetrahedralize
 from toolphys.assets.tet_quality import (
     boundary_faces,
@@ -211,6 +220,58 @@ def test_inverted_tet_is_refused(tmp_path):
              meta=np.array(json.dumps({})))
     with pytest.raises(AssetError, match="tet 7"):
         load_target(tmp_path / "bad")
+
+
+# ---------------------------------------------------------------- the builder
+
+
+@pytest.mark.parametrize("name", sorted(TARGET_SHAPES))
+def test_designed_surface_is_closed_outward_and_of_the_wanted_size(name):
+    shape, _, n_surface = TARGET_SHAPES[name]
+    vertices, faces = target_surface(shape, n_surface)
+    assert vertices.dtype == np.float64 and faces.dtype == np.int32
+    assert_closed_and_consistent(faces)
+    assert np.unique(faces).tolist() == list(range(len(vertices))), "unused vertices"
+    assert enclosed_volume(vertices, faces) > 0.0
+    mesh = trimesh.Trimesh(vertices, faces, process=False)
+    assert mesh.is_watertight and mesh.is_winding_consistent and mesh.volume > 0.0
+    # every face's normal points away from the axis (walnut: centre; carrot: the x axis)
+    centres = vertices[faces].mean(axis=1)
+    radial = centres - (0.0 if shape == "walnut" else centres * [1.0, 0.0, 0.0])
+    assert np.all(np.einsum("ij,ij->i", mesh.face_normals, radial) > 0.0)
+    # the walnut has the wanted count, the carrot fewer (target_surface); TetGen keeps the surface
+    if shape == "walnut":
+        assert len(vertices) == n_surface
+    else:
+        assert 0.6 * n_surface < len(vertices) < n_surface
+    assert len(vertices) == len(np.unique(load_target(name).surface))
+    extent = vertices.max(axis=0) - vertices.min(axis=0)
+    if shape == "walnut":
+        np.testing.assert_allclose(extent, [35.9e-3, 28.2e-3, 28.2e-3], rtol=1e-12)
+    else:
+        np.testing.assert_allclose(extent, [0.200, 0.025, 0.025], rtol=0.01)
+
+
+def test_build_target_is_deterministic_and_matches_the_shipped_mesh(tmp_path):
+    """`build_target` gives the same arrays, meta and material file twice on one machine (the
+    zip's timestamps differ); the shipped mesh (built on another) within the README's
+    cross-machine tolerance (tests/reproducibility.py). The shipped material.toml is the calibrate
+    job's (it rewrites it), so the build's material is compared with the shape's default."""
+    name = "walnut_coarse"
+    first, second = build_target(name, tmp_path / "a"), build_target(name, tmp_path / "b")
+    assert (first / "material.toml").read_text() == (second / "material.toml").read_text()
+    again, twice, shipped = load_target(first), load_target(second), load_target(name)
+    for key in ("vertices", "tets", "surface"):
+        np.testing.assert_array_equal(getattr(again, key), getattr(twice, key))
+    assert again.meta == twice.meta
+    mesh = lambda target: {key: getattr(target, key) for key in ("vertices", "tets", "surface", "meta")}  # noqa: E731
+    assert_reproduced(mesh(again), mesh(shipped), name)
+    assert again.material == DEFAULT_MATERIALS["walnut"][0]
+
+
+def test_build_target_lists_the_shapes_of_an_unknown_name(tmp_path):
+    with pytest.raises(AssetError, match=r"no target shape named 'pineapple'; valid: .*walnut_coarse"):
+        build_target("pineapple", tmp_path)
 
 
 # ---------------------------------------------------------------- materials

@@ -2,9 +2,7 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
-import sys
 import tomllib
 from pathlib import Path
 
@@ -13,6 +11,7 @@ import pytest
 import trimesh
 
 from tests.reproducibility import assert_reproduced
+from toolphys.assets import build_tool
 from toolphys.assets.mesh_io import body_count, load_mesh, signed_volume
 from toolphys.assets.tools import TOOL_DENSITIES, list_tools, load_tool, mass_properties
 from toolphys.errors import AssetError
@@ -292,15 +291,7 @@ def test_user_mesh_without_density_says_so(tmp_path):
         load_tool(path, density=-3.0)
 
 
-# --------------------------------------------------------------------------- the build script
-
-
-def _build_script():
-    spec = importlib.util.spec_from_file_location("build_tools", ROOT / "scripts" / "build_tools.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["build_tools"] = module
-    spec.loader.exec_module(module)
-    return module
+# --------------------------------------------------------------------------- the builder
 
 
 def _obj_arrays(path: Path) -> dict:
@@ -318,17 +309,21 @@ def _tool_files(folder: Path) -> dict:
             "tool": tomllib.loads((folder / "tool.toml").read_text())}
 
 
-def test_build_script_is_deterministic_and_matches_the_shipped_files(tmp_path):
-    """Bit-identical on one machine; the shipped files (built on another) within the README's
-    cross-machine tolerance (tests/reproducibility.py)."""
-    build = _build_script()
+def test_build_tool_is_deterministic_and_matches_the_shipped_files(tmp_path):
+    """`build_tool` is bit-identical on one machine; the shipped files (built on another) within
+    the README's cross-machine tolerance (tests/reproducibility.py)."""
     name = "knife"
-    first = build.build_tool(name, tmp_path / "a")
-    second = build.build_tool(name, tmp_path / "b")
+    first = build_tool(name, tmp_path / "a")
+    second = build_tool(name, tmp_path / "b")
     for file in ("mesh.obj", "parts.json", "tool.toml"):
         assert (first / file).read_bytes() == (second / file).read_bytes()
     assert_reproduced(_tool_files(first), _tool_files(ROOT / "data" / "tools" / name), name)
     assert load_tool(first).mass == pytest.approx(load_tool(name).mass, rel=1e-12)
+
+
+def test_build_tool_lists_the_shapes_of_an_unknown_name(tmp_path):
+    with pytest.raises(AssetError, match=r"no tool shape named 'spoon'; valid: .*hammer.*knife"):
+        build_tool("spoon", tmp_path)
 
 
 def test_mass_properties_of_a_rotated_offset_box_match_the_closed_form():

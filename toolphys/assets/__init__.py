@@ -1,4 +1,5 @@
-"""Assets: tools, targets, robots, demonstrations and task configs (DESIGN §2–3).
+"""Assets: tools, targets, robots, demonstrations and task configs (DESIGN §2–3), and the builders
+of the shipped tools and targets.
 
 Names are resolved lazily so that loading a tool does not import pinocchio, and vice versa.
 """
@@ -26,6 +27,12 @@ _EXPORTS = {
     "list_demos": "toolphys.assets.demos",
     "save_demo": "toolphys.assets.demos",
     "generate_demos": "toolphys.assets.demo_generator",
+    "ToolShape": "toolphys.assets.tool_shapes",
+    "TOOL_SHAPES": "toolphys.assets.tool_shapes",
+    "build_tool": "toolphys.assets.tool_build",
+    "TARGET_SHAPES": "toolphys.assets.target_shapes",
+    "target_surface": "toolphys.assets.target_shapes",
+    "build_target": "toolphys.assets.target_build",
     "load_task": "toolphys.assets.task",
     "list_tasks": "toolphys.assets.task",
     "data_dir": "toolphys.assets.paths",
