@@ -62,6 +62,7 @@ from pathlib import Path
 import numpy as np
 
 from toolphys.batch import TRIALS_DIR, load_records, trial_key, write_atomic
+from toolphys.dataset_file import DATASET_FILE, scan_dataset_file
 from toolphys.errors import ConfigError, EvaluationError
 
 __all__ = [
@@ -83,7 +84,6 @@ __all__ = [
     "LAZY_BYTES",
 ]
 
-DATASET_FILE = "dataset.parquet"
 TRACES_DIR = "traces"
 #: `load_dataset` returns a LazyFrame by default when the parquet file is larger than this (bytes)
 LAZY_BYTES = 256 * 2**20
@@ -424,7 +424,6 @@ def load_dataset(path, lazy: bool | None = None):
     -------
     polars.DataFrame or polars.LazyFrame, one row per trial (see the module docstring).
     """
-    import polars as pl
 
     shipped = shipped_datasets()
     path = Path(path)
@@ -444,9 +443,5 @@ def load_dataset(path, lazy: bool | None = None):
                               f"shipped dataset ({', '.join(shipped) or 'none shipped'})")
     if lazy is None:
         lazy = path.stat().st_size > LAZY_BYTES
-    try:
-        frame = pl.scan_parquet(path)
-        frame.collect_schema()
-    except Exception as exc:  # polars raises several error types for a bad file
-        raise EvaluationError(f"{path} is not a readable parquet dataset: {exc}") from exc
+    frame = scan_dataset_file(path, EvaluationError)
     return frame if lazy else frame.collect()

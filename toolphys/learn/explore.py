@@ -18,6 +18,7 @@ from pathlib import Path
 
 import polars as pl
 
+from toolphys.dataset_file import DATASET_FILE, scan_dataset_file
 from toolphys.errors import LearnError
 from toolphys.learn.engine import OperonEngine
 from toolphys.learn.hierarchy import Hierarchy, level_of
@@ -56,7 +57,6 @@ BUDGETS = {
 #: the dataset source naming the planted-chain synthetic dataset (`toolphys.learn.synthetic`)
 SYNTHETIC = "synthetic"
 
-_DATASET_FILE = "dataset.parquet"
 
 
 def search_engine(budget: str = "fast") -> OperonEngine:
@@ -76,7 +76,7 @@ def find_datasets(root="runs") -> dict[str, Path]:
     root = Path(root)
     if not root.is_dir():
         return {}
-    folders = sorted({p.parent for p in root.rglob(_DATASET_FILE)})
+    folders = sorted({p.parent for p in root.rglob(DATASET_FILE)})
     return {str(folder.relative_to(root)): folder for folder in folders}
 
 
@@ -100,19 +100,14 @@ def read_dataset(source) -> pl.DataFrame:
     """
     path = Path(source)
     if path.is_dir():
-        if not (path / _DATASET_FILE).is_file():
-            raise LearnError(f"{path} is not a dataset folder: it has no '{_DATASET_FILE}' "
+        if not (path / DATASET_FILE).is_file():
+            raise LearnError(f"{path} is not a dataset folder: it has no '{DATASET_FILE}' "
                              "(pass load=toolphys.evaluate.load_dataset to read trial records or a shipped dataset)")
-        path = path / _DATASET_FILE
+        path = path / DATASET_FILE
     if not path.is_file():
-        raise LearnError(f"no dataset at {path}: give a folder holding '{_DATASET_FILE}', a .parquet or a .csv file, "
+        raise LearnError(f"no dataset at {path}: give a folder holding '{DATASET_FILE}', a .parquet or a .csv file, "
                          f"or '{SYNTHETIC}'")
-    if path.suffix == ".csv":
-        return pl.read_csv(path)
-    try:
-        return pl.read_parquet(path)
-    except Exception as exc:  # polars raises several error types for a bad file
-        raise LearnError(f"{path} is not a readable parquet dataset: {exc}") from exc
+    return scan_dataset_file(path, LearnError).collect()
 
 
 def explore_dataset(source=SYNTHETIC, *, load=None, n: int = 200, noise: float = 0.01, seed: int = 0) -> pl.DataFrame:
