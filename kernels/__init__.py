@@ -1,14 +1,20 @@
 """Numba-jitted numerics (imported as ``toolphys.kernels``): arrays in, arrays out, no I/O.
 
-Modules: ``distance`` (squared primitive distances, gradients, Hessians), ``barrier``, ``ccd``,
-``elasticity`` (Neo-Hookean), ``affine_body``, ``friction``, ``broad_phase``, ``assembly``,
-``fracture``. Names follow ipc-toolkit.
+Modules, one concept each, named after ipc-toolkit's: ``distance`` (squared primitive
+distances, gradients, Hessians), ``distance_type``, ``barrier`` (the scalar log barrier),
+``broad_phase`` (boxes, spatial hash), ``candidates`` (pairs the broad phase keeps),
+``collisions`` (the active set and each collision's distance), ``barrier_potential``,
+``ccd`` (per pair), ``collision_ccd`` (collision-free step size of a mesh), ``proximity``
+(minimum distance, intersections), ``intersection`` (per pair), ``friction``, ``elasticity``
+(Neo-Hookean), ``affine_body``, ``assembly``, ``fracture``, ``psd``, ``lumped_mass``,
+``stress_measures``.
 
 One exception to "no I/O", on import: numba (0.68) invalidates a cached function only when its
 own file changes, not when a kernel it calls in another file does, so after an edit of
-``distance/affine_projection.py`` the cached ``contact`` kernels ran the old distance
+``distance/affine_projection.py`` the cached collision kernels ran the old distance
 (measured: 4.6e-6 D² off where the edited code gives 6e-18). `drop_stale_caches` therefore
-drops the caches of the whole package together whenever any of its sources changed.
+drops the caches of the whole package together whenever any of its sources (every ``*.py``
+under this folder, a new module included) changed.
 """
 
 import hashlib

@@ -16,12 +16,14 @@ An initial distance of 0 returns 0. Works at any speed: a fast tangential sweep 
 returned.
 
 Point–plane: the exact linear time to reach the plane, scaled the same way,
-``t = s h₀ / (−Δh)`` when the point approaches the plane, ``h₀`` its initial height.
+``t = s h₀ / (−Δh)`` when the point approaches the plane, ``h₀`` its initial signed height
+(:func:`toolphys.kernels.distance.point_plane.point_plane_signed_distance`).
 """
 
 import numpy as np
 from numba import njit
 
+from .distance.point_plane import point_plane_signed_distance
 from .distance_type import edge_edge_type_and_distance, point_triangle_type_and_distance
 
 __all__ = [
@@ -143,9 +145,8 @@ def point_plane_ccd(p_t0, p_t1, origin, normal):
     """Conservative time of impact in [0, 1] of a point moving ``p_t0 → p_t1`` (m) with the
     static plane through ``origin`` with normal ``normal`` (the side ``normal`` points to is
     free): ``s h₀ / (−Δh)`` capped at 1, ``h`` the signed height; 0 when ``h₀ ≤ 0``."""
-    nn = np.sqrt(normal @ normal)
-    h0 = ((p_t0 - origin) @ normal) / nn
-    dh = ((p_t1 - p_t0) @ normal) / nn
+    h0 = point_plane_signed_distance(p_t0, origin, normal)
+    dh = ((p_t1 - p_t0) @ normal) / np.sqrt(normal @ normal)
     if h0 <= 0.0:
         return 0.0
     if dh >= 0.0:

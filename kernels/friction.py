@@ -6,7 +6,8 @@ Per active pair k, frozen at the previous configuration ``x_prev``:
   ``r = Σ_i w_i x_i`` (from the closest point on the second primitive to the first): point–point
   ``[1, −1]``; point–line ``[1, −(1−α), −α]``; point–plane of a triangle
   ``[1, −(1−β₁−β₂), −β₁, −β₂]``; edge–edge ``[1−s, s, −(1−t), −t]``; point–table ``[1]``;
-* the tangent basis ``T_k`` (3, 2): orthonormal, orthogonal to ``r`` (friction depends only on
+* the tangent basis ``T_k`` (3, 2): orthonormal, orthogonal to ``r`` (to the table's normal,
+  :func:`toolphys.kernels.candidates.table_plane`, for point–table; friction depends only on
   ``‖T_kᵀ u‖``, so any such basis gives the same potential);
 * the normal force magnitude ``λ_k = −κ m_k b'(d_k²) 2 d_k`` (N), ``m_k`` the edge–edge
   mollifier (1 for the other kinds).
@@ -25,7 +26,8 @@ import numpy as np
 from numba import njit
 
 from .barrier import barrier_first_derivative
-from .contact import KIND_EE, KIND_EV, KIND_FV, KIND_PV, KIND_SIZE, KIND_VV, collision_distance
+from .candidates import table_plane
+from .collisions import KIND_EE, KIND_EV, KIND_FV, KIND_PV, KIND_SIZE, KIND_VV, collision_distance
 from .distance.affine_projection import plane_coordinates
 from .distance.edge_edge_mollifier import edge_edge_mollifier
 from .distance_type import EE_AUTO, EE_EA_EB, edge_edge_distance_type
@@ -98,7 +100,7 @@ def closest_point_weights(x, kind, v, dtype):
     x : (n, 3) float64
         Positions, in m.
     kind : int
-        ``KIND_VV … KIND_PV`` (:mod:`toolphys.kernels.contact`).
+        ``KIND_VV … KIND_PV`` (:mod:`toolphys.kernels.collisions`).
     v : (4,) int64
         The pair's vertex ids (−1 padded).
     dtype : int
@@ -182,7 +184,7 @@ def lagged_friction_data(x_prev, kinds, verts, dtypes, eps_x, weights, plane_z, 
         w = closest_point_weights(x_prev, kind, v, dtypes[c])
         W[c] = w
         if kind == KIND_PV:
-            n = np.array([0.0, 0.0, 1.0])
+            n = table_plane(plane_z)[1]
         else:
             n = np.zeros(3)
             for i in range(KIND_SIZE[kind]):

@@ -1,7 +1,9 @@
-"""Squared point–plane distances.
+"""Point–plane distances.
 
 * ``point_plane_distance(p, origin, normal) = ((p − origin)·n)² / ‖n‖²`` (m²), the table
   plane; gradient (3,) and Hessian (3, 3) with respect to ``p`` only (the plane is static).
+  ``point_plane_signed_distance = (p − origin)·n / ‖n‖`` (m), positive on the side ``n`` points
+  to: which side of the table a point is on (ipc-toolkit's ``signed/point_plane``).
 * ``point_triangle_plane_distance(p, t0, t1, t2)``: distance to the plane through a triangle,
   the ``P_T`` branch of the point–triangle distance; gradient (12,) and Hessian (12, 12) over
   ``[p, t0, t1, t2]``. ``d = ‖r‖²`` for the residual ``r = w − b1 u − b2 v`` at the
@@ -21,6 +23,7 @@ from .affine_projection import (
 )
 
 __all__ = [
+    "point_plane_signed_distance",
     "point_plane_distance",
     "point_plane_distance_gradient",
     "point_plane_distance_hessian",
@@ -31,6 +34,12 @@ __all__ = [
 
 _C0 = np.array([1.0, -1.0, 0.0, 0.0])
 _D = np.array([[0.0, 0.0], [1.0, 1.0], [-1.0, 0.0], [0.0, -1.0]])
+
+
+@njit(cache=True)
+def point_plane_signed_distance(p, origin, normal):
+    """``(p − origin)·n / ‖n‖`` in m, positive on the side ``normal`` points to."""
+    return ((p - origin) @ normal) / np.sqrt(normal @ normal)
 
 
 @njit(cache=True)

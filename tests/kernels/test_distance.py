@@ -162,6 +162,13 @@ def test_point_plane_fd_and_value():
                    fd_gradient(lambda y: D.point_plane_distance(y, origin, normal), p)) < G_TOL
     assert rel_err(D.point_plane_distance_hessian(p, origin, normal),
                    fd_jacobian(lambda y: D.point_plane_distance_gradient(y, origin, normal), p)) < H_TOL
+    # the signed distance: positive on the side the (non-unit) normal points to, its square the distance
+    assert np.isclose(D.point_plane_signed_distance(p, origin, normal), 0.6)
+    assert np.isclose(D.point_plane_signed_distance(p, origin, -normal), -0.6)
+    below = np.array([0.3, -0.2, -0.4])
+    assert np.isclose(D.point_plane_signed_distance(below, origin, normal), -0.5)
+    assert np.isclose(D.point_plane_signed_distance(below, origin, normal) ** 2,
+                      D.point_plane_distance(below, origin, normal))
 
 
 @pytest.mark.parametrize("seed", range(5))

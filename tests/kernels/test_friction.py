@@ -16,7 +16,8 @@ from toolphys.kernels.friction import (
     smooth_friction_f1_over_x,
     tangent_basis,
 )
-from toolphys.sim.collision import BarrierContact, CollisionMesh
+from toolphys.sim.collision_mesh import CollisionMesh
+from toolphys.sim.normal_collisions import BarrierContact
 
 DHAT = 1e-3  # m
 KAPPA = 1e8  # J/m⁴

@@ -14,7 +14,8 @@ import trimesh
 
 from toolphys.kernels import distance as D
 from toolphys.kernels import distance_type as DT
-from toolphys.sim.collision import BarrierContact, CollisionMesh
+from toolphys.sim.collision_mesh import CollisionMesh
+from toolphys.sim.normal_collisions import BarrierContact
 
 REL = 1e-9
 

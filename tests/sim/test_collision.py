@@ -1,4 +1,5 @@
-"""The collision API (toolphys.sim.collision): the contract the solver codes against.
+"""The collision API (`toolphys.sim.collision_mesh`, `toolphys.sim.normal_collisions`): the
+contract the solver codes against.
 
 FD: central differences (h = 1e−8 m on mm-scale scenes) of B(x) and ∂B/∂x; gradient 1e−5 and
 Hessian 1e−4 relative tolerance (the barrier varies fast near contact, hence looser than the
@@ -12,7 +13,8 @@ import trimesh
 
 from tests.kernels.contact_fd import fd_gradient, fd_jacobian, rel_err
 from toolphys.errors import SimulationError
-from toolphys.sim.collision import BarrierContact, CollisionMesh
+from toolphys.sim.collision_mesh import CollisionMesh
+from toolphys.sim.normal_collisions import BarrierContact
 
 DHAT = 1e-3
 
@@ -84,6 +86,31 @@ def test_pairs_beyond_dhat_are_inactive_and_energy_is_zero():
     assert cs.min_distance == np.inf
     assert bc.minimum_distance(x) == np.inf
     assert np.isclose(bc.minimum_distance(x, bound=1e-2), 2e-3, rtol=1e-9)
+
+
+def test_the_table_pairs_and_the_others_partition_energy_and_forces():
+    mesh, x = _scene()
+    cs = BarrierContact(mesh, DHAT).build(x)
+    pv = cs.plane_vertex_pairs
+    assert pv.sum() == 4 and cs.verts[pv, 0].max() < 8  # the target's four bottom corners
+    table, others = cs.subset(pv, x), cs.subset(~pv, x)
+    assert table.num_pairs + others.num_pairs == cs.num_pairs
+    assert table.energy(x) + others.energy(x) == pytest.approx(cs.energy(x), rel=1e-12)
+    f, f_table = cs.vertex_forces(x, 1e6), table.vertex_forces(x, 1e6)
+    np.testing.assert_allclose(f_table + others.vertex_forces(x, 1e6), f, rtol=0, atol=1e-12 * np.abs(f).max())
+    # the table pushes the target's bottom corners straight up and nothing else
+    assert not f_table[8:].any() and not f_table[:, :2].any()
+    assert np.all(f_table[cs.verts[pv, 0], 2] > 0)
+
+
+def test_a_vertex_below_the_table_intersects_at_zero_distance():
+    mesh, x = _scene()
+    bc = BarrierContact(mesh, DHAT)
+    assert not bc.has_intersections(x)
+    y = x.copy()
+    y[np.argmin(x[:8, 2]), 2] = -1e-4  # one bottom corner of the target through the table
+    assert bc.has_intersections(y)
+    assert bc.minimum_distance(y) == 0.0
 
 
 def test_tool_without_self_contact_ignores_its_own_pairs():

@@ -6,8 +6,9 @@ import pytest
 from tests.sim.tet_grids import box_tets
 from toolphys import SimulationError
 from toolphys.assets.tet_quality import boundary_faces, signed_volumes
-from toolphys.sim.collision import BarrierContact, CollisionMesh
+from toolphys.sim.collision_mesh import CollisionMesh
 from toolphys.sim.fracture import FractureModel, separate_copies
+from toolphys.sim.normal_collisions import BarrierContact
 
 H = 0.01  # m, cube side of the test grids
 

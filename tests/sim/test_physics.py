@@ -1,8 +1,10 @@
-"""Physical laws the solver must reproduce: free fall, a block resting on the table, momentum."""
+"""Physical laws the solver must reproduce: free fall, a block resting on the table, momentum, the
+table's force on the tool."""
 
 import numpy as np
 import pytest
 
+from toolphys.kernels.barrier import barrier
 from toolphys.sim.affine_tool import AffineTool, pose_to_q
 from toolphys.sim.scene import Scene, TargetBody, build_scene
 from toolphys.sim.settings import SimSettings
@@ -74,3 +76,47 @@ def test_momentum_is_conserved_when_a_free_tool_hits_a_block(build):
     block_momentum = body.mass @ sim.v
     assert block_momentum[2] < -0.2 * abs(p0[2])  # and momentum was transferred
     assert np.abs(momenta - p0).max() < 1e-4 * np.linalg.norm(p0)
+
+
+def test_table_force_on_the_tool_is_minus_the_barrier_gradient_of_its_table_pairs(build):
+    """A tilted tool box just above the table (two corners inside d̂, two beyond), the block
+    resting on the table apart from it: the table's force on the tool is ``−∇(κ Σ b(z², d̂²))/h²``
+    over the tool's vertices (central differences of the barrier), and the tool, touching only
+    the table, puts no force on the block."""
+    dhat, kappa, dt = 1e-3, 1e6, 1e-3
+    settings = SimSettings(dt=dt, dhat=dhat, barrier_stiffness=kappa)
+    target = build.box_target(size=(0.02, 0.02, 0.02), cells=(1, 1, 1), origin=(0.05, 0.05, 5e-4))
+    body = TargetBody.from_mesh("block", target.vertices, target.tets, target.surface, target.material)
+    box = build.BoxTool(extents=(0.03, 0.03, 0.01), density=2000.0)
+    tool = AffineTool.from_mesh("tool", box.mesh.vertices, box.mesh.faces, mass=box.mass, stiffness=1e8)
+    tilt = 0.04  # rad about x: the bottom corners at 0.8 mm ∓ 0.6 mm
+    c, s = np.cos(tilt), np.sin(tilt)
+    R = np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+    q0 = pose_to_q(R, [0.0, 0.0, 8e-4 + 0.005 * c])
+    scene = Scene(target=body, x0=body.rest.copy(), v0=np.zeros_like(body.rest), settings=settings,
+                  tool=tool, q0=q0, qdot0=np.zeros(12))
+    sim = Simulation(scene)
+    n = body.n_vertices
+    X = sim.full_positions(sim.x, sim.q)
+    z = X[n:, 2]
+    assert ((z > 0.0) & (z < dhat)).sum() == 2 and (z < 1.5 * dhat).sum() == 4
+    cs = sim.contact.build(X)
+
+    def table_energy(z_tool):
+        near = z_tool[z_tool < dhat]
+        return kappa * sum(barrier(zi * zi, dhat * dhat) for zi in near) / (dt * dt)
+
+    step = 1e-9
+    expected = np.zeros(3)
+    for i in range(z.size):
+        up, down = z.copy(), z.copy()
+        up[i] += step
+        down[i] -= step
+        expected[2] -= (table_energy(up) - table_energy(down)) / (2 * step)
+    force = sim._plane_force_on_tool(X, cs)
+    assert force[2] > 0.0
+    assert force[:2].tolist() == [0.0, 0.0]
+    assert force[2] == pytest.approx(expected[2], rel=1e-6)
+    row = sim._row(0, 0, 0.0, cs.min_distance, 0.0, X, cs)
+    assert row["simulation.contact_force"] <= 1e-12 * force[2]
+    assert row["table_force_z"] > 0.0  # the table still pushes the block up

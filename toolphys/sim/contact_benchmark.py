@@ -18,7 +18,8 @@ import time
 import numpy as np
 
 from toolphys.errors import SimulationError
-from toolphys.sim.collision import BarrierContact, CollisionMesh
+from toolphys.sim.collision_mesh import CollisionMesh
+from toolphys.sim.normal_collisions import BarrierContact
 
 __all__ = ["compare_with_ipctk"]
 

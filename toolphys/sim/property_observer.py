@@ -26,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from toolphys.kernels.stress_measures import tet_max_principal_strain, tet_von_mises
-from toolphys.sim.collision import ContactSet
+from toolphys.sim.normal_collisions import ContactSet
 
 __all__ = ["PropertyObserver", "tool_target_pairs", "vertex_areas"]
 
@@ -40,11 +40,6 @@ def tool_target_pairs(cs: ContactSet, n_target: int) -> np.ndarray:
     on_tool = (verts >= n_target) & valid
     on_target = (verts < n_target) & valid
     return on_tool.any(axis=1) & on_target.any(axis=1)
-
-
-def _subset(cs: ContactSet, mask: np.ndarray, x: np.ndarray) -> ContactSet:
-    return ContactSet(cs.kinds[mask], cs.verts[mask], cs.dtypes[mask], cs.eps_x[mask], cs.weights[mask],
-                      cs.plane_z, cs.dhat, x)
 
 
 def vertex_areas(x: np.ndarray, surface: np.ndarray) -> np.ndarray:
@@ -127,7 +122,7 @@ class PropertyObserver:
             mask = tool_target_pairs(cs, n)
             pairs = int(mask.sum())
             if pairs:
-                force = _subset(cs, mask, X).vertex_forces(X, sim.kappa)[:n] / (h * h)
+                force = cs.subset(mask, X).vertex_forces(X, sim.kappa)[:n] / (h * h)
         total = np.array([row[f"simulation.contact_force.{axis}"] for axis in "xyz"])
         self._impulse += total * h
         loaded = np.linalg.norm(force, axis=1) > 0.0

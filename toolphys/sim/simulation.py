@@ -50,13 +50,13 @@ from toolphys.kernels.assembly import (
     scatter_element_values,
     scatter_values,
 )
-from toolphys.kernels.barrier import barrier_first_derivative
 from toolphys.kernels.elasticity import elastic_energy, elastic_gradient, elastic_gradient_hessian
 from toolphys.sim.barrier_stiffness import initial_barrier_stiffness, update_barrier_stiffness
-from toolphys.sim.collision import BarrierContact, CollisionMesh
+from toolphys.sim.collision_mesh import CollisionMesh
 from toolphys.sim.effect import Effect, effect_rule
 from toolphys.sim.fracture_observer import FractureObserver
 from toolphys.sim.newton import SPDSolver, minimize
+from toolphys.sim.normal_collisions import BarrierContact
 from toolphys.sim.property_observer import PropertyObserver
 from toolphys.sim.scene import Scene, TargetBody, build_scene
 from toolphys.sim.settings import SimSettings
@@ -525,9 +525,7 @@ class Simulation:
         if cs is not None and cs.num_pairs:
             n = body.n_vertices
             forces = cs.vertex_forces(X, self.kappa) / (h * h)
-            plane_on_tool = self._plane_force_on_tool(X) if self.tool is not None else np.zeros(3)
-            tool_total = forces[n:].sum(axis=0) if self.tool is not None else np.zeros(3)
-            on_target = -(tool_total - plane_on_tool)
+            on_target = -(forces[n:].sum(axis=0) - self._plane_force_on_tool(X, cs))
             table = forces[:n].sum(axis=0) - on_target
             contact = self.kappa * cs.energy(X) / (h * h)
             row.update({
@@ -542,16 +540,12 @@ class Simulation:
             })
         return row
 
-    def _plane_force_on_tool(self, X) -> np.ndarray:
-        """Force of the table on the tool (N): ``Σ −κ b'(z², d̂²) 2z / h²`` over tool vertices."""
-        if not self.settings.table:
-            return np.zeros(3)
+    def _plane_force_on_tool(self, X, cs) -> np.ndarray:
+        """Force of the table on the tool (N): the tool vertices' share of the point–table pairs'
+        forces ``−κ ∂B_PV/∂X / h²`` (zero without a tool or table)."""
         h = self.settings.dt
-        dhat2 = self.settings.dhat**2
-        z = X[self.target.n_vertices :, 2]
-        near = z[z < self.settings.dhat]
-        fz = sum(-self.kappa * barrier_first_derivative(zi * zi, dhat2) * 2.0 * zi for zi in near)
-        return np.array([0.0, 0.0, fz / (h * h)])
+        table = cs.subset(cs.plane_vertex_pairs, X)
+        return (table.vertex_forces(X, self.kappa) / (h * h))[self.target.n_vertices :].sum(axis=0)
 
     def _observe_and_record(self, row: dict) -> None:
         self.frame_fields = {}
