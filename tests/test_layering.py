@@ -1,18 +1,21 @@
-"""`toolphys.learn` stays in its layer (DESIGN §2): it imports numpy, sklearn and its engine, and
-no room of the simulator, the planner or their users.
+"""The rooms import in layers (README "Layout", DESIGN §2), read statically from every module.
 
-DESIGN's table lets learn import "numpy, sklearn, engine" only, and says "learning knows nothing
-of either" (scenes and planning). So no module of ``toolphys.learn`` may import the rooms
-``kernels``, ``assets``, ``sim``, ``record``, ``plan``, ``evaluate`` or ``run``; it may import the
-shared values and helpers beside them (``toolphys.errors``, ``toolphys.goal`` — the value learning
-produces and planning consumes —, ``toolphys.figure_file``, ...). Learn does not import sim today,
-not even the variable registry (``toolphys/sim/properties.py``): it reads variable names from the
-dataset's columns, so no exception is allowed.
+Each room may import the rooms its row of DESIGN's table names and the shared modules beside them
+(``toolphys/*.py``: errors, goal, parallel, batch, dataset_file, …), and nothing else:
 
-The imports are read statically with `ast`, everywhere in a module (inside functions too, where a
-lazy import hides from a plain ``import``): ``import a.b``, ``from a import b``, relative
-imports, ``from toolphys import NAME`` (resolved through the package's lazy exports, so
-``from toolphys import load_dataset`` counts as importing ``toolphys.evaluate``) and
+* ``kernels`` nothing of toolphys; the shared modules only each other;
+* ``assets`` kernels; ``sim`` kernels and assets;
+* ``learn`` nothing of the simulator, the planner or their users ("learning knows nothing of
+  either"): it reads variable names from the dataset's columns;
+* ``plan`` assets; ``record`` kernels, assets, sim and plan (it draws traces and plans);
+* ``evaluate`` every room but the CLI; ``run`` everything.
+
+The package's own ``toolphys/__init__.py`` is only the table of lazy exports and is not a room.
+
+The imports are read with `ast`, everywhere in a module (inside functions too, where a lazy import
+hides from a plain ``import``): ``import a.b``, ``from a import b``, relative imports,
+``from toolphys import NAME`` (resolved through the package's lazy exports, so ``from toolphys
+import load_dataset`` counts as importing ``toolphys.evaluate``) and
 ``importlib.import_module("...")`` / ``__import__("...")`` with a literal name.
 """
 
@@ -28,33 +31,52 @@ from pathlib import Path
 import pytest
 
 import toolphys
-import toolphys.learn
+import toolphys.kernels
 
-LEARN = Path(toolphys.learn.__file__).resolve().parent
+PACKAGE = Path(toolphys.__file__).resolve().parent
+KERNELS = Path(toolphys.kernels.__path__[0]).resolve()
+LEARN = PACKAGE / "learn"
 #: ``toolphys``'s lazy exports (name -> module); `test_the_scanner_sees_lazy_relative_and_dynamic_imports`
 #: fails if they move, so this check cannot go quiet
 TOP_LEVEL_EXPORTS = getattr(toolphys, "_EXPORTS", {})
 
+ROOMS = ("kernels", "assets", "sim", "learn", "plan", "record", "evaluate", "run")
+#: the rooms each room may import (besides itself and the shared modules)
+MAY_IMPORT = {
+    "kernels": set(),
+    "shared": set(),
+    "assets": {"kernels"},
+    "sim": {"kernels", "assets"},
+    "learn": set(),
+    "plan": {"assets"},
+    "record": {"kernels", "assets", "sim", "plan"},
+    "evaluate": {"kernels", "assets", "sim", "learn", "plan", "record"},
+    "run": set(ROOMS) - {"run"},
+}
 #: the rooms DESIGN §2 does not let ``toolphys.learn`` import
-FORBIDDEN = (
-    "toolphys.kernels",
-    "toolphys.assets",
-    "toolphys.sim",
-    "toolphys.record",
-    "toolphys.plan",
-    "toolphys.evaluate",
-    "toolphys.run",
-)
+FORBIDDEN = tuple(f"toolphys.{room}" for room in ROOMS if room != "learn")
 
 
 def _module_name(path: Path) -> str:
-    parts = ["toolphys", "learn", *path.relative_to(LEARN).with_suffix("").parts]
+    if path.is_relative_to(KERNELS):
+        parts = ["toolphys", "kernels", *path.relative_to(KERNELS).with_suffix("").parts]
+    else:
+        parts = ["toolphys", *path.relative_to(PACKAGE).with_suffix("").parts]
     return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
 
 
 def _package_of(path: Path) -> str:
     name = _module_name(path)
     return name if path.name == "__init__.py" else name.rpartition(".")[0]
+
+
+def room_of(module: str) -> str | None:
+    """The room of a toolphys module (``"shared"`` for ``toolphys/*.py``), None outside toolphys
+    and for the package's lazy-export table itself."""
+    parts = module.split(".")
+    if parts[0] != "toolphys" or len(parts) == 1:
+        return None
+    return parts[1] if parts[1] in ROOMS else "shared"
 
 
 def imported_modules(source: str, package: str) -> list[tuple[int, str]]:
@@ -92,18 +114,40 @@ def forbidden_imports(source: str, package: str) -> list[str]:
     ]
 
 
-LEARN_MODULES = sorted(LEARN.rglob("*.py"))
+MODULES = sorted(p for p in [*PACKAGE.rglob("*.py"), *KERNELS.rglob("*.py")] if p != PACKAGE / "__init__.py")
+LEARN_MODULES = [p for p in MODULES if p.is_relative_to(LEARN)]
 
 
-def test_every_learn_module_is_scanned():
+def test_every_room_is_scanned():
+    rooms = {room_of(_module_name(p)) for p in MODULES}
+    assert rooms == {*ROOMS, "shared"}
     names = {_module_name(p) for p in LEARN_MODULES}
     assert {"toolphys.learn", "toolphys.learn.iterative_deepening", "toolphys.learn.explore", "toolphys.learn.goal_sampler"} <= names
 
 
-@pytest.mark.parametrize("path", LEARN_MODULES, ids=_module_name)
-def test_learn_module_imports_no_room_above_or_beside_it(path):
-    bad = forbidden_imports(path.read_text(encoding="utf-8"), _package_of(path))
-    assert not bad, f"{_module_name(path)} ({path}) imports what DESIGN §2 does not let learn import: {bad}"
+def layer_violations(source: str, package: str) -> list[str]:
+    """The imports of ``source`` (a module of ``package``) that reach a room its room may not
+    import, as ``"line N: module"``."""
+    room = "shared" if package == "toolphys" else room_of(package)
+    allowed = MAY_IMPORT[room] | {room, "shared"}
+    return [f"line {line}: {module}" for line, module in imported_modules(source, package)
+            if room_of(module) not in (None, *allowed)]
+
+
+@pytest.mark.parametrize("path", MODULES, ids=_module_name)
+def test_a_module_imports_only_the_rooms_its_room_may(path):
+    name = _module_name(path)
+    bad = layer_violations(path.read_text(encoding="utf-8"), _package_of(path))
+    assert not bad, f"{name} may import only {sorted(MAY_IMPORT[room_of(name)])} and the shared modules: {bad}"
+
+
+def test_a_batch_runner_in_evaluate_would_break_the_planners_layer():
+    """Why `run_batch` lives in ``toolphys/batch.py``: the strategy search (plan) runs through it."""
+    source = "def search():\n    from toolphys.evaluate.batch import run_batch\n    from toolphys.batch import batch_folder\n"
+    assert layer_violations(source, "toolphys.plan") == ["line 2: toolphys.evaluate.batch",
+                                                          "line 2: toolphys.evaluate.batch.run_batch"]
+    assert layer_violations("from ..sim import trace\n", "toolphys.kernels") == ["line 1: toolphys.sim",
+                                                                                  "line 1: toolphys.sim.trace"]
 
 
 def test_the_scanner_sees_lazy_relative_and_dynamic_imports():
