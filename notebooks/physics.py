@@ -30,9 +30,12 @@ def _():
     )
 
     RUNS = Path("runs")
+    #: run as a script (`python notebooks/NAME.py`, `app.run()`): compute what the buttons start
+    SCRIPT = mo.app_meta().mode == "script"
     return (
         BUDGETS,
         RUNS,
+        SCRIPT,
         SYNTHETIC,
         edge_table,
         explore_dataset,
@@ -185,8 +188,8 @@ def _(mo):
 
 
 @app.cell
-def _(budget, compare, frame, idsr_seconds, max_time, mo, n_seeds, plain_comparison, prg, search_engine, seed, target_choice):
-    mo.stop(not compare.value)
+def _(SCRIPT, budget, compare, frame, idsr_seconds, max_time, mo, n_seeds, plain_comparison, prg, search_engine, seed, target_choice):
+    mo.stop(not (compare.value or SCRIPT))
     with mo.status.spinner(title="plain symbolic regression …"):
         comparison = plain_comparison(
             frame, prg, idsr_seconds, target=target_choice.value, n_seeds=n_seeds.value, seed=int(seed.value),

@@ -26,10 +26,13 @@ def _():
     from toolphys.sim import Trace
 
     RUNS = Path("runs")
+    #: run as a script (`python notebooks/NAME.py`, `app.run()`): compute what the buttons start
+    SCRIPT = mo.app_meta().mode == "script"
     return (
         CONTACT_FORCE,
         Path,
         RUNS,
+        SCRIPT,
         TRACE_COLUMNS,
         Trace,
         find_traces,
@@ -103,6 +106,7 @@ def _(demo_choice, material_choice, mo, run, source, steps, target_choice, task_
 def _(
     Path,
     RUNS,
+    SCRIPT,
     Trace,
     demo_choice,
     material_choice,
@@ -117,7 +121,7 @@ def _(
     task,
 ):
     if source.value == "run":
-        mo.stop(not run.value, mo.callout(mo.md("Press **Run trial** to simulate, or pick a saved trace."), kind="info"))
+        mo.stop(not (run.value or SCRIPT), mo.callout(mo.md("Press **Run trial** to simulate, or pick a saved trace."), kind="info"))
         folder = RUNS / "notebooks" / "simulate" / f"{task.name}-{demo_choice.value}-{target_choice.value}-{steps.value}"
         with mo.status.spinner(title=f"simulating {steps.value} steps of {demo_choice.value} on {target_choice.value} …"):
             trace = run_trial(

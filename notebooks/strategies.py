@@ -25,9 +25,12 @@ def _():
     from toolphys.record.strategy_view import link_hulls, scene_figure
 
     RUNS = Path("runs")
+    #: run as a script (`python notebooks/NAME.py`, `app.run()`): compute what the buttons start
+    SCRIPT = mo.app_meta().mode == "script"
     return (
         GoalSpec,
         RUNS,
+        SCRIPT,
         build_vkc,
         configuration_at,
         cost_figure,
@@ -100,9 +103,23 @@ def _(GoalSpec, goal_choice, load_robot, load_tool, mo, robot_choice, speed, str
 
 
 @app.cell
-def _(affordances, functionals, goal, goal_mode, knots, math, mo, robot, rolls, run, search, strategy_combinations,
-      tool):
-    mo.stop(not run.value, mo.callout(mo.md("Press **Run the search** to plan every combination."), kind="info"))
+def _(
+    SCRIPT,
+    affordances,
+    functionals,
+    goal,
+    goal_mode,
+    knots,
+    math,
+    mo,
+    robot,
+    rolls,
+    run,
+    search,
+    strategy_combinations,
+    tool,
+):
+    mo.stop(not (run.value or SCRIPT), mo.callout(mo.md("Press **Run the search** to plan every combination."), kind="info"))
     roll_values = tuple(2 * math.pi * k / rolls.value for k in range(rolls.value))
     total = len(strategy_combinations(tool, affordances=affordances.value, functionals=functionals.value, rolls=roll_values))
     with mo.status.progress_bar(total=max(total, 1), title=f"{robot.name} + {tool.name}", subtitle="solving strategies") as bar:

@@ -52,7 +52,8 @@ def test_outcome_counts_the_fragments_by_the_task_rule():
     broken = trial_outcome(synthetic_trace(breaking_spec()))
     assert broken["pieces"] == 2 and broken["largest_fragment"] == pytest.approx(2 / 3)
     assert broken["effect"] == "cracked"
-    assert broken["steps"] == 5 and broken["duration"] == pytest.approx(4e-3)
+    # five frames: the initial state and four steps of 1 ms
+    assert broken["steps"] == 4 and broken["duration"] == pytest.approx(broken["steps"] * 1e-3)
     force = synthetic_trace(breaking_spec()).table["simulation.contact_force"].to_numpy()
     assert broken["peak_contact_force"] == pytest.approx(force.max())
 

@@ -1,7 +1,9 @@
 """Each notebook served as an app on 127.0.0.1 and driven in headless Chromium: its key outputs
-render with no error, changing one control updates a dependent output, and a screenshot is saved
-under runs/notebooks/ (git-ignored)."""
+render with no error, changing one control updates a dependent output to the library's value for
+the new setting (numbers read off the page, checked against the session's library computations
+in `conftest`), and a screenshot is saved under runs/notebooks/ (git-ignored)."""
 
+import re
 import time
 from pathlib import Path
 
@@ -16,6 +18,7 @@ from tests.notebooks.browser import (
     page_errors,
     served,
 )
+from tests.notebooks.displayed import assert_shows, fit_error
 
 SHOTS = REPO / "runs" / "notebooks"
 LONG = 240_000  # ms: a cell that runs a simulation, IDSR or a strategy search
@@ -39,6 +42,48 @@ def press_slider(page, index: int, key: str, times: int = 1):
         page.keyboard.press(key)
 
 
+def stat_value(page, label: str) -> str:
+    """The value a ``mo.stat`` labelled ``label`` shows (its label's and value's common parent)."""
+    text = page.get_by_text(label, exact=True).first.locator("xpath=../..").inner_text()
+    lines = [line.strip() for line in text.splitlines() if line.strip() and line.strip() != label]
+    assert lines, f"the stat '{label}' shows no value: {text!r}"
+    return lines[0]
+
+
+def read(page, text: str, pattern: str) -> re.Match:
+    """The match of ``pattern`` in the text of the first element containing ``text``, or of the
+    nearest of its ancestors whose text matches (``text`` may be the bold start of a paragraph)."""
+    element = page.get_by_text(text).first
+    for _ in range(4):
+        shown = element.inner_text()
+        match = re.search(pattern, shown)
+        if match is not None:
+            return match
+        element = element.locator("xpath=..")
+    raise AssertionError(f"{shown!r}, around {text!r}, does not match {pattern!r}")
+
+
+def slider_value(page, index: int) -> float:
+    """The value the page's slider number ``index`` holds (its thumb's ``aria-valuenow``)."""
+    return float(page.locator("[role=slider]").nth(index).get_attribute("aria-valuenow"))
+
+
+def read_when(page, text: str, pattern: str, done, timeout: float = 60.0) -> re.Match:
+    """`read` once ``done(match)`` holds: the kernel answers a slider's moves one at a time, so
+    an output may show an intermediate setting before the last one."""
+    deadline = time.monotonic() + timeout
+    while True:
+        try:
+            match = read(page, text, pattern)
+        except AssertionError:
+            match = None
+        if match is not None and done(match):
+            return match
+        if time.monotonic() > deadline:
+            raise AssertionError(f"around {text!r} the page still shows {match and match[0]!r} after {timeout} s")
+        page.wait_for_timeout(250)
+
+
 def check_clean(page, server):
     assert page_errors(page) == []
     assert server.errors() == [], server.log()[-4000:]
@@ -55,15 +100,23 @@ def app(request):
 
 
 @pytest.mark.parametrize("app", ["simulate"], indirect=True)
-def test_simulate(app):
+def test_simulate(app, library_trial):
+    from toolphys.evaluate.explore import CONTACT_FORCE
+
     _, page, server = app
     page.get_by_text("Press Run trial").wait_for(timeout=LONG)
     page.get_by_role("button", name="Run trial").click()
     page.get_by_text("peak contact force").wait_for(timeout=LONG)
-    frame = page.get_by_text("Frame 30: t =")
+    force = library_trial.table[CONTACT_FORCE]
+    assert_shows(stat_value(page, "peak contact force").removesuffix(" N"), force.max(), "peak contact force (N)")
+    last = library_trial.n_frames - 1
+    frame = page.get_by_text(f"Frame {last}: t =")
     frame.wait_for(timeout=LONG)
     press_slider(page, -1, "ArrowLeft")
-    assert wait_changed(page, "contact force", frame.inner_text()).startswith("Frame 29: t =")
+    assert wait_changed(page, "contact force", frame.inner_text()).startswith(f"Frame {last - 1}: t =")
+    t, shown = read(page, f"Frame {last - 1}: t =", r"t = (\S+) s, contact force (\S+) N").groups()
+    assert_shows(t, library_trial.table["time"][last - 1], f"frame {last - 1}'s time (s)")
+    assert_shows(shown, force[last - 1], f"frame {last - 1}'s contact force (N)")
     page.get_by_role("button", name="Write the rerun recording").click()
     page.get_by_text("Recording written").wait_for(timeout=LONG)
     assert page.get_by_text("trial.rrd").count() >= 1
@@ -71,7 +124,9 @@ def test_simulate(app):
 
 
 @pytest.mark.parametrize("app", ["physics"], indirect=True)
-def test_physics(app):
+def test_physics(app, planted_prg):
+    from toolphys.learn.explore import learning_frame
+
     _, page, server = app
     step = page.get_by_text("Iteration 0 (explaining")
     step.wait_for(timeout=LONG)
@@ -80,26 +135,48 @@ def test_physics(app):
         page.get_by_text(text).first.wait_for(timeout=LONG)
     press_slider(page, -1, "ArrowRight")
     page.get_by_text("Iteration 1 (explaining").wait_for(timeout=30_000)
+    # the iteration's law is the library's, and has the fit error shown on the trials it explains
+    frame, prg = planted_prg
+    law, nmse = read(page, "Iteration 1 (explaining", r"law: (.*) \(NMSE (\S+)\)").groups()
+    assert law == prg.log[1]["law"]
+    assert_shows(nmse, float(f"{prg.log[1]['loss']:.3g}"), "iteration 1's NMSE")
+    assert_shows(nmse, float(f"{fit_error(law, learning_frame(frame, 'effect.pieces')):.3g}"), "its fit error")
     page.get_by_role("button", name="Compare with plain symbolic regression").click()
     page.get_by_text("plain regression", exact=True).wait_for(timeout=LONG)
     check_clean(page, server)
 
 
 @pytest.mark.parametrize("app", ["goals"], indirect=True)
-def test_goals(app):
+def test_goals(app, planted_prg):
+    from toolphys.learn import GoalSampler
+    from toolphys.learn.goal_explore import mean_goal
+
     _, page, server = app
     goal = page.get_by_text("Goal for effect.pieces =")
     goal.wait_for(timeout=LONG)
     assert page.get_by_text("action.velocity.z").count() >= 1  # the chain reaches the planted action
     before = goal.first.inner_text()
+    pattern = r"= (\S+): v_tool = \((\S+), (\S+), (\S+)\) m/s .* d_tool = (\S+) rad, mean of (\d+) samples"
+    before_effect, *before_shown, _ = read(page, "Goal for effect.pieces =", pattern).groups()
     press_slider(page, 0, "ArrowRight", times=5)
     assert wait_changed(page, "Goal for effect.pieces =", before) != before
+    # the goal for the slider's new effect is the library's: the mean of 200 goals sampled with seed 0
+    wanted = f"{slider_value(page, 0):.3g}"
+    effect, *shown, n = read_when(page, "Goal for effect.pieces =", pattern, lambda m: m[1] == wanted).groups()
+    assert float(effect) > float(before_effect)
+    frame, prg = planted_prg
+    goal = mean_goal(GoalSampler(frame, prg, seed=0).sample(float(effect), n=int(n), seed=0), float(effect))
+    for value, expected, what in zip(shown, [*goal.v_tool, goal.d_tool], ("v_x", "v_y", "v_z", "d_tool"), strict=True):
+        assert_shows(value, expected, what)
+    assert float(shown[2]) < float(before_shown[2])  # a stronger effect, a faster strike down
     page.get_by_text("Download goal.json").wait_for(timeout=LONG)
     check_clean(page, server)
 
 
 @pytest.mark.parametrize("app", ["strategies"], indirect=True)
-def test_strategies(app):
+def test_strategies(app, library_search):
+    from toolphys.plan.explore import configuration_at
+
     _, page, server = app
     page.get_by_text("Press Run the search").wait_for(timeout=LONG)
     page.get_by_role("button", name="Run the search").click()
@@ -110,4 +187,14 @@ def test_strategies(app):
     before = at.first.inner_text()
     press_slider(page, -1, "ArrowLeft", times=3)
     assert wait_changed(page, "At t =", before) != before
+    # the library's best strategy, 3 of the slider's 50 steps before its end (its duration T)
+    best = library_search[-1].strategies[0]
+    grasp, strike = read(page, "Strategy #0:", r"grasp (\S+), strike (\S+),").groups()
+    assert (grasp, strike) == (best.affordance, best.functional)
+    duration, at = float(best.trajectory["t"][-1]), slider_value(page, -1)
+    assert at == pytest.approx(duration * (1 - 3 / 50), rel=1e-9)
+    t, q = read_when(page, "At t =", r"At t = (\S+) s: q = \[(.*)\] rad", lambda m: m[1] == f"{at:.3f}").groups()
+    expected, _ = configuration_at(best, at)
+    for k, (shown, value) in enumerate(zip(q.split(","), expected, strict=True)):
+        assert_shows(shown.strip(), round(float(value), 3), f"q[{k}]")
     check_clean(page, server)

@@ -108,7 +108,7 @@ def trial_outcome(trace) -> dict:
     dict
         ``pieces``, ``largest_fragment`` (volume fraction), ``broken_fraction`` (share of interior
         faces broken), the ``effect`` label and the ``rule`` kind (``crack`` or ``cut``), all of
-        the trace's `Effect`; the ``steps`` simulated, the simulated ``duration`` (s), the
+        the trace's `Effect`; the ``steps`` simulated (the frames after the initial state), the simulated ``duration`` (s), the
         ``peak_contact_force`` (N) and the ``min_distance`` (m) over the trial (NaN when the trace
         lacks the column).
     """
@@ -124,7 +124,7 @@ def trial_outcome(trace) -> dict:
         "broken_fraction": effect.broken_fraction,
         "effect": effect.status,
         "rule": effect.rule.kind,
-        "steps": int(trace.table.height),
+        "steps": int(trace.table.height) - 1,
         "duration": float(time[-1] - time[0]) if time.size else 0.0,
         "peak_contact_force": float(trace.table[CONTACT_FORCE].max()) if CONTACT_FORCE in trace.table.columns else float("nan"),
         "min_distance": float(trace.table["min_distance"].min()) if "min_distance" in trace.table.columns else float("nan"),
