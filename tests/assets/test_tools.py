@@ -154,7 +154,7 @@ def _hammer_with(tmp_path, line):
 
 
 def test_a_handle_naming_no_part_or_missing_the_persons_grasp_is_refused(tmp_path):
-    with pytest.raises(AssetError, match=r"no part 'p9'; valid: \['p0', 'p1'"):
+    with pytest.raises(AssetError, match=r"no part 'p9'; valid: handle_end \(p0\), butt \(p1\)"):
         load_tool(_hammer_with(tmp_path / "a", 'handle = ["p0", "p9"]'))
     with pytest.raises(AssetError, match=r"human_grasp 'p3' is not one of its handle's parts \['p0', 'p2'\]"):
         load_tool(_hammer_with(tmp_path / "b", 'handle = ["p0", "p2"]'))

@@ -65,7 +65,7 @@ def test_tool_mass_and_inertia_are_appended(ur5, hammer):
 
 
 def test_unknown_or_repeated_part_is_a_planning_error(ur5, hammer):
-    with pytest.raises(PlanningError, match="valid parts"):
+    with pytest.raises(PlanningError, match=r"no part 'blade'; valid: handle_top, handle_bottom"):
         build_vkc(ur5, hammer, "blade", "face", 0.0)
     with pytest.raises(PlanningError, match="must differ"):
         build_vkc(ur5, hammer, "face", "face", 0.0)
@@ -96,5 +96,19 @@ def test_a_bands_back_is_the_same_part_and_sideless_parts_have_none(ur5):
     hammer = load_tool("hammer")
     with pytest.raises(PlanningError, match="must differ, 'p0_back' and 'p0' are the same part"):
         build_vkc(ur5, hammer, "p0_back", "p0", 0.0)
-    with pytest.raises(PlanningError, match=r"no part 'p6_back'.*other sides \['p0_back', 'p2_back'"):
+    with pytest.raises(PlanningError, match=r"no part 'p6_back'.*other sides: .*\(p0_back\), .*\(p2_back\)"):
         build_vkc(ur5, hammer, "p6_back", "p0", 0.0)
+
+
+def test_a_part_by_its_label_is_the_part_by_its_index_name(ur5):
+    from toolphys.assets import load_tool
+
+    hammer = load_tool("hammer")
+    face, handle = hammer.part(hammer.human_strike), hammer.part(hammer.human_grasp)
+    by_label = build_vkc(ur5, hammer, handle.label + "_back", face.label, 0.5)
+    by_name = build_vkc(ur5, hammer, handle.name + "_back", face.name, 0.5)
+    assert (by_label.affordance.name, by_label.functional.name) == (by_name.affordance.name, by_name.functional.name)
+    np.testing.assert_array_equal(by_label.joint_T_functional, by_name.joint_T_functional)
+    np.testing.assert_array_equal(by_label.joint_T_tool, by_name.joint_T_tool)
+    with pytest.raises(PlanningError, match="are the same part"):
+        build_vkc(ur5, hammer, handle.label + "_back", handle.name, 0.0)

@@ -26,6 +26,17 @@ def test_show_tool_records_every_part_and_its_normal(tmp_path, capsys):
     assert "rerun" in capsys.readouterr().out
 
 
+def test_show_tool_png_draws_its_parts(tmp_path, capsys):
+    png = tmp_path / "hammer-parts.png"
+    assert main(["assets", "--show", "hammer", "--png", str(png)]) == 0
+    assert png.is_file() and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert f"wrote {png}" in capsys.readouterr().out
+    assert main(["assets", "--png", str(png)]) == 1
+    assert "--png draws the parts of the tool given with --show" in capsys.readouterr().err
+    assert main(["assets", "--show", "walnut_coarse", "--png", str(tmp_path / "w.png")]) == 1
+    assert "unknown tool 'walnut_coarse'" in capsys.readouterr().err
+
+
 def test_show_robot_records_its_links(tmp_path):
     assert main(["assets", "--show", "ur5", "--out", str(tmp_path)]) == 0
     entities = read_recording(tmp_path / "asset-ur5.rrd")

@@ -12,7 +12,8 @@ __all__ = ["tools_table", "targets_table", "robots_table", "demos_table", "asset
 
 
 def tools_table() -> pl.DataFrame:
-    """Tools: material, density (kg/m³), mass (kg), bounding-box size (m), faces, parts."""
+    """Tools: material, density (kg/m³), mass (kg), bounding-box size (m), faces, parts, the parts a
+    person grasps and strikes with (``label (index name)``)."""
     from toolphys.assets.tools import list_tools, load_tool
 
     rows = []
@@ -27,7 +28,7 @@ def tools_table() -> pl.DataFrame:
             "size_m": "×".join(f"{e:.3f}" for e in ext),
             "faces": int(len(tool.mesh.faces)),
             "parts": len(tool.parts),
-            "grasp/strike": f"{tool.human_grasp}/{tool.human_strike}",
+            "grasp/strike": f"{tool.part(tool.human_grasp).title} / {tool.part(tool.human_strike).title}",
         })
     return pl.DataFrame(rows)
 

@@ -13,7 +13,9 @@
    ``parts.json``;
 4. ``tool.toml`` names the material and its density (kg/m³, ``TOOL_DENSITIES``), the part a
    person grasps (`grasp_part`) and strikes with (the one nearest the strike point), the handle's
-   parts (the bands short of ``handle_end``) and the blade.
+   parts (the bands short of ``handle_end``) and the blade; its ``[part_labels]`` table gives
+   each segmented part's label (index name → label, `toolphys.assets.part_names.name_parts`
+   from the shape's ``part_spots``).
 
 Deterministic: building twice gives byte-identical files on one machine.
 """
@@ -27,6 +29,7 @@ import numpy as np
 import trimesh
 
 from toolphys.assets.mesh_io import load_mesh, write_obj
+from toolphys.assets.part_names import PartSpot, label_parts, name_parts
 from toolphys.assets.solid_modelling import (
     collapse_short_edges,
     flip_coplanar_edges,
@@ -93,8 +96,17 @@ def grasp_part(mesh: trimesh.Trimesh, parts: tuple[Part, ...], grasp_point, palm
     return min(facing, key=lambda p: (distance(p), p.index))
 
 
+def _spots_in_tool_frame(spots: tuple[PartSpot, ...], T: np.ndarray) -> tuple[PartSpot, ...]:
+    """The spots moved with the mesh by ``T`` (tool ← build frame): points and facings."""
+    return tuple(
+        PartSpot(s.label, tuple(T[:3, :3] @ np.asarray(s.point) + T[:3, 3]),
+                 None if s.facing is None else tuple(T[:3, :3] @ np.asarray(s.facing)))
+        for s in spots
+    )
+
+
 def _tool_toml(shape: ToolShape, density: float, grasp: str, strike: str, handle: list[str],
-               grasp_point, strike_point) -> str:
+               grasp_point, strike_point, labels: dict[str, str]) -> str:
     """The text of ``tool.toml`` (the fields `toolphys.assets.tools.load_tool` reads)."""
     def vec(v):
         return "[" + ", ".join(f"{float(c):.6g}" for c in v) + "]"
@@ -115,6 +127,9 @@ def _tool_toml(shape: ToolShape, density: float, grasp: str, strike: str, handle
     ]
     if shape.blade_normal is not None:
         lines.append(f"blade_normal = {vec(shape.blade_normal)}")
+    if labels:
+        lines += ["", "[part_labels]  # each part's label, from its place on the tool; the index name stays valid",
+                  *(f'{name} = "{label}"' for name, label in labels.items())]
     return "\n".join(lines) + "\n"
 
 
@@ -139,10 +154,15 @@ def build_tool(name: str, out: Path) -> Path:
     fixed = shape.features(mesh) if shape.features else None
     parts = compute_parts(mesh, n_parts=shape.n_parts, fixed=fixed)
     save_parts(folder / "parts.json", mesh, parts)
+    segmented = tuple(p for p in parts if p.name not in (fixed or {}))
+    labels = name_parts(mesh, segmented, _spots_in_tool_frame(shape.part_spots, T),
+                        f"tool shape '{name}'") if shape.part_spots else {}
+    label_parts(parts, labels, f"tool shape '{name}'")  # refuses a label that is a feature's name
     grasp = grasp_part(mesh, parts, grasp_point, shape.palm_side).name
     strike = part_at_point(mesh, parts, strike_point).name
     handle = [] if shape.handle_end is None else \
         [p.name for p in parts if is_band(mesh, p) and p.center[0] < shape.handle_end]
     density = TOOL_DENSITIES[shape.material]
-    (folder / "tool.toml").write_text(_tool_toml(shape, density, grasp, strike, handle, grasp_point, strike_point))
+    (folder / "tool.toml").write_text(_tool_toml(shape, density, grasp, strike, handle, grasp_point, strike_point,
+                                                     labels))
     return folder

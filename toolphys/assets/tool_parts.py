@@ -224,7 +224,8 @@ BAND_SPREAD = 0.1
 BACK_SUFFIX = "_back"
 
 def front_name(name: str) -> str:
-    """The name of the part whose surface ``name`` is: ``"p0"`` for ``"p0_back"`` and ``"p0"``."""
+    """The name of the part whose surface ``name`` is: ``"p0"`` for ``"p0_back"`` and ``"p0"``
+    (and ``"handle"`` for ``"handle_back"``)."""
     return name.removesuffix(BACK_SUFFIX)
 
 
@@ -247,8 +248,9 @@ def is_band(mesh: trimesh.Trimesh, part: Part) -> bool:
 
 def back_side(mesh: trimesh.Trimesh, part: Part, *, hand_radius: float = HAND_RADIUS,
               hand_depth: float = HAND_DEPTH) -> Part | None:
-    """The other side of the band ``part`` as a `Part` named ``<name>_back`` (module docstring):
-    same faces, area and index, centre and normal on the side opposite ``part.normal``.
+    """The other side of the band ``part`` as a `Part` named ``<name>_back`` and labelled
+    ``<label>_back`` (module docstring): same faces, area and index, centre and normal on the
+    side opposite ``part.normal``.
 
     None when ``part`` is not a band (`is_band`), when none of its faces looks the other way, or
     when the hand has no room there: a tool vertex lies within ``hand_radius`` (m) of the
@@ -272,7 +274,7 @@ def back_side(mesh: trimesh.Trimesh, part: Part, *, hand_radius: float = HAND_RA
     if np.any((along > 0.005) & (along < hand_depth) & (across < hand_radius)):
         return None
     return Part(index=part.index, name=part.name + BACK_SUFFIX, faces=faces, center=center, normal=normal,
-                area=part.area, frame=part_frame(center, normal))
+                area=part.area, frame=part_frame(center, normal), label=part.label + BACK_SUFFIX)
 
 
 def parts_from_labels(mesh: trimesh.Trimesh, labels: np.ndarray,

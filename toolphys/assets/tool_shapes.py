@@ -25,6 +25,7 @@ import manifold3d as mf
 import numpy as np
 import trimesh
 
+from toolphys.assets.part_names import PartSpot
 from toolphys.assets.solid_modelling import bar_x, loft, manifold_from_mesh, revolved_z, solid_union
 
 __all__ = [
@@ -53,6 +54,9 @@ class ToolShape:
     the tool's ``handle``, anywhere along which a person may hold it.
     min_edge : seam edges shorter than this (m) are collapsed (0: the shape has no seams).
     features : declared parts (name → faces) kept whole by the segmentation, e.g. a cutting edge.
+    part_spots : one `toolphys.assets.part_names.PartSpot` per segmented part (the declared
+    features keep their own names): the label of the part at each spot, a point (m) and facing
+    in the build frame, moved with the mesh like the grasp and strike points.
     origin : ``"grip"`` (built in the tool frame), ``"com"`` (no handle: translated so that the
     centre of mass is the origin) or ``"principal"`` (also rotated so that the principal axes of
     inertia are the tool axes, largest extent along x). The two points are moved with the mesh.
@@ -71,6 +75,15 @@ class ToolShape:
     features: Callable[[trimesh.Trimesh], dict[str, np.ndarray]] | None = None
     min_edge: float = 4.5e-4
     handle_end: float | None = None
+    part_spots: tuple[PartSpot, ...] = ()
+
+
+def _on_ellipsoid(label: str, direction, semi_axes, centre=(0.0, 0.0, 0.0)) -> PartSpot:
+    """The spot of the ellipsoid ``centre + semi_axes · u`` (m) at ``u`` = unit ``direction``,
+    facing the ellipsoid's normal there, ``u / semi_axes``."""
+    u = np.asarray(direction, float) / np.linalg.norm(direction)
+    semi = np.asarray(semi_axes, float)
+    return PartSpot(label, tuple(np.asarray(centre, float) + semi * u), tuple(u / semi))
 
 
 # the solids (tool frame: grip end of the handle at the origin, handle along +x)
@@ -279,6 +292,87 @@ def mug() -> mf.Manifold:
     return solid_union(cup, handle)
 
 
+# the parts' labels (`toolphys.assets.part_names`): one spot per segmented part, build frame (m);
+# directions: front +x, rear −x, left +y, right −y, top +z, bottom −z
+
+_S = PartSpot
+_X, _Y, _Z = (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)
+_NX, _NY, _NZ = (-1.0, 0.0, 0.0), (0.0, -1.0, 0.0), (0.0, 0.0, -1.0)
+
+_HAMMER_PARTS = (
+    _S("butt", (0.0, 0.0, 0.0), _NX), _S("handle_end", (0.035, 0.0, 0.0)),
+    _S("lower_handle", (0.107, 0.0, 0.0)), _S("handle", (0.178, 0.0, 0.0)), _S("neck", (0.245, 0.0, 0.0)),
+    _S("head", (0.285, 0.013, 0.0)), _S("face", (0.285, 0.0, -0.045), _NZ), _S("head_top", (0.285, 0.0, 0.045), _Z),
+)
+_KNIFE_PARTS = (
+    _S("butt", (0.0, 0.0, 0.0), _NX), _S("handle", (0.025, 0.0, 0.0)), _S("neck", (0.077, 0.0, 0.0)),
+    _S("blade_right", (0.133, -0.001, -0.011), _NY), _S("blade_left", (0.133, 0.001, -0.011), _Y),
+    _S("tip_right", (0.2, -0.0006, -0.006), _NY), _S("tip_left", (0.2, 0.0006, -0.006), _Y),
+)
+_AXE_PARTS = (
+    _S("handle_end", (0.045, 0.0, 0.0)), _S("handle", (0.155, 0.0, 0.0)), _S("neck", (0.265, 0.0, 0.0)),
+    _S("blade_right", (0.333, -0.0042, -0.025), _NY), _S("blade_left", (0.333, 0.0042, -0.025), _Y),
+    _S("head_rear", (0.304, 0.0, -0.03), _NX), _S("head_front", (0.36, 0.0, -0.01), _X),
+    _S("head_top", (0.335, 0.0, 0.022), _Z),
+)
+_FRYING_PAN_PARTS = (
+    _S("handle", (0.09, 0.0, -0.003)), _S("bottom", (0.296, 0.0, -0.045), _NZ),
+    _S("inside_bottom", (0.296, 0.0, -0.0415), _Z),
+    _S("wall_right", (0.296, -0.110, -0.022), _NY), _S("wall_left", (0.296, 0.110, -0.022), _Y),
+    _S("inside_right", (0.296, -0.106, -0.02), _Y), _S("inside_left", (0.296, 0.106, -0.02), _NY),
+    _S("inside_front", (0.402, 0.0, -0.02), _NX),
+)
+_WRENCH_PARTS = (
+    _S("ring_bottom", (0.004, 0.0, -0.003), _NZ), _S("ring_hole", (0.0255, 0.0, 0.0)),
+    _S("shank_bottom", (0.09, 0.0, -0.003), _NZ), _S("shank_top", (0.09, 0.0, 0.003), _Z),
+    _S("shank_right", (0.09, -0.008, 0.0), _NY),
+    _S("head_bottom", (0.165, 0.0, -0.003), _NZ), _S("head_top", (0.165, 0.0, 0.003), _Z),
+    _S("head_right", (0.178, -0.02, 0.0), _NY), _S("head_left", (0.176, 0.0199, 0.0), _Y),
+    _S("jaw", (0.176, 0.0, 0.0), _X),
+)
+_PLIERS_PARTS = (
+    _S("right_handle_bottom", (0.05, -0.017, -0.005), _NZ), _S("right_handle_top", (0.05, -0.017, 0.005), _Z),
+    _S("left_handle_bottom", (0.05, 0.017, -0.005), _NZ), _S("left_handle_top", (0.05, 0.017, 0.005), _Z),
+    _S("right_handle_end", (0.0, -0.027, 0.0), _NX), _S("left_handle_end", (0.0, 0.027, 0.0), _NX),
+    _S("jaws", (0.15, 0.0, 0.005)),
+)
+_ROCK = (0.055, 0.040, 0.032)
+_ROCK_PARTS = tuple(_on_ellipsoid(label, d, _ROCK) for label, d in (
+    ("top", _Z), ("bottom", _NZ), ("front", _X), ("left", _Y), ("rear_bottom", (-1.0, 0.0, -1.0)),
+    ("rear_right", (-1.0, -0.7, 0.3)), ("bottom_right", (0.0, -1.0, -1.0)), ("top_right", (0.0, -1.0, 1.0)),
+))
+_DUCK_BODY, _DUCK_HEAD = ((0.036, 0.032, 0.030), (0.0, 0.0, 0.030)), ((0.032, 0.032, 0.029), (0.004, 0.0, 0.078))
+_TOY_DUCK_PARTS = (
+    _on_ellipsoid("body_right", (-0.6, -0.8, 0.0), *_DUCK_BODY), _on_ellipsoid("body_left", (-0.6, 0.8, 0.0), *_DUCK_BODY),
+    _on_ellipsoid("belly", _X, *_DUCK_BODY),
+    _on_ellipsoid("head_right", (-0.1, -0.9, 0.4), *_DUCK_HEAD), _on_ellipsoid("head_left", (-0.1, 0.9, 0.4), *_DUCK_HEAD),
+    _S("beak", (0.052, 0.0, 0.071)),
+    _S("arm_left", (0.010, 0.038, 0.036), _Y), _S("arm_right", (0.010, -0.038, 0.036), _NY),
+)
+_MALLET_PARTS = (
+    _S("handle", (0.065, 0.0, 0.0)), _S("neck", (0.2, 0.0, 0.0)),
+    _S("head_right", (0.275, -0.03, 0.0), _NY), _S("head_left", (0.275, 0.03, 0.0), _Y),
+    _S("head_front", (0.325, 0.0, 0.0), _X), _S("face", (0.29, 0.0, -0.06), _NZ), _S("top_face", (0.29, 0.0, 0.06), _Z),
+)
+_SPATULA_PARTS = (
+    _S("handle_end", (0.029, 0.0, 0.0)), _S("handle", (0.1, 0.0, 0.0)), _S("neck", (0.17, 0.0, 0.0)),
+    _S("blade_top", (0.245, 0.0, -0.0128), (0.26, 0.0, 0.97)),
+    _S("blade_bottom", (0.225, 0.0, -0.0103), (-0.26, 0.0, -0.97)),
+    _S("blade_tip", (0.285, 0.0, -0.0263), (-0.26, 0.0, -0.97)),
+)
+_SCREWDRIVER_PARTS = (
+    _S("butt", (0.0, 0.0, 0.0), _NX), _S("handle_top", (0.05, 0.0, 0.0157), _Z),
+    _S("handle_bottom", (0.05, 0.0, -0.0157), _NZ), _S("handle_front", (0.1, 0.0, 0.01), _X),
+    _S("shaft", (0.15, 0.0, 0.0)), _S("blade", (0.205, 0.0, 0.0)),
+)
+_MUG_PARTS = (
+    _S("wall_rear", (-0.041, 0.0, 0.05), _NX), _S("wall_front", (0.029, 0.029, 0.05), (1.0, 1.0, 0.0)),
+    _S("inside_rear", (-0.036, 0.0, 0.05), _X), _S("inside_front", (0.036, 0.0, 0.05), _NX),
+    _S("bottom", (0.0, 0.0, 0.0), _NZ), _S("inside_bottom", (0.0, 0.0, 0.007), _Z),
+    _S("rim", (0.0, 0.0385, 0.095), _Z), _S("handle", (0.072, 0.0, 0.05)),
+)
+
+
 #: name -> (its `ToolShape`, the function building its solid in the build frame, m)
 TOOL_SHAPES: dict[str, tuple[ToolShape, Callable[[], mf.Manifold]]] = {
     "hammer": (
@@ -286,8 +380,7 @@ TOOL_SHAPES: dict[str, tuple[ToolShape, Callable[[], mf.Manifold]]] = {
             "hammer", "steel",
             "all-steel hammer, 0.33 m, flat striking face (normal −z) at the far end",
             grasp_point=(0.14, 0.0, -0.011), strike_point=(0.285, 0.0, -0.045), palm_side=(0.0, -1.0, 0.0),
-            handle_end=0.26,
-        ),
+            handle_end=0.26, part_spots=_HAMMER_PARTS),
         hammer,
     ),
     "knife": (
@@ -296,61 +389,60 @@ TOOL_SHAPES: dict[str, tuple[ToolShape, Callable[[], mf.Manifold]]] = {
             "all-steel chef's knife, 0.26 m, cutting edge facing −z, blade plane normal ±y",
             grasp_point=(0.05, 0.0, -0.011), strike_point=(0.17, 0.0, -0.0245),
             blade=True, blade_normal=(0.0, 1.0, 0.0), features=knife_features, n_parts=10, min_edge=0.0,
-            handle_end=0.10,
-        ),
+            handle_end=0.10, part_spots=_KNIFE_PARTS),
         knife,
     ),
     "axe": (
         ToolShape("axe", "steel", "all-steel hatchet, 0.37 m, cutting edge facing −z, blade plane normal ±y",
                   grasp_point=(0.15, 0.0, -0.012), strike_point=(0.335, 0.0, -0.068),
                   blade=True, blade_normal=(0.0, 1.0, 0.0), features=axe_features, n_parts=10,
-                  handle_end=0.29),
+                  handle_end=0.29, part_spots=_AXE_PARTS),
         axe,
     ),
     "frying_pan": (
         ToolShape("frying_pan", "aluminium", "aluminium frying pan, 24 cm, bottom facing −z",
-                  grasp_point=(0.09, 0.0, 0.0), strike_point=(0.30, 0.0, -0.045)),
+                  grasp_point=(0.09, 0.0, 0.0), strike_point=(0.30, 0.0, -0.045), part_spots=_FRYING_PAN_PARTS),
         frying_pan,
     ),
     "wrench": (
         ToolShape("wrench", "steel", "steel combination wrench, 0.20 m, flat in x–y",
-                  grasp_point=(0.09, 0.0, -0.003), strike_point=(0.178, -0.020, 0.0), n_parts=10),
+                  grasp_point=(0.09, 0.0, -0.003), strike_point=(0.178, -0.020, 0.0), n_parts=10, part_spots=_WRENCH_PARTS),
         wrench,
     ),
     "pliers": (
         ToolShape("pliers", "steel", "steel slip-joint pliers (closed), 0.18 m, flat in x–y",
-                  grasp_point=(0.05, 0.02, -0.005), strike_point=(0.112, 0.0, -0.005)),
+                  grasp_point=(0.05, 0.02, -0.005), strike_point=(0.112, 0.0, -0.005), part_spots=_PLIERS_PARTS),
         pliers,
     ),
     "rock": (
         ToolShape("rock", "stone", "granite cobble, 11 cm, principal axes, origin at the COM",
-                  grasp_point=(0.0, 0.0, 0.05), strike_point=(0.0, 0.0, -0.05), origin="principal"),
+                  grasp_point=(0.0, 0.0, 0.05), strike_point=(0.0, 0.0, -0.05), origin="principal", part_spots=_ROCK_PARTS),
         rock,
     ),
     "toy_duck": (
         ToolShape("toy_duck", "plastic", "Psyduck-like plastic toy, 0.11 m tall, beak towards +x",
-                  grasp_point=(0.0, 0.0, 0.12), strike_point=(0.0, 0.0, -0.05), origin="com"),
+                  grasp_point=(0.0, 0.0, 0.12), strike_point=(0.0, 0.0, -0.05), origin="com", part_spots=_TOY_DUCK_PARTS),
         toy_duck,
     ),
     "mallet": (
         ToolShape("mallet", "wood", "beech mallet, 0.33 m, striking face (normal −z) at the far end",
-                  grasp_point=(0.12, 0.0, -0.013), strike_point=(0.29, 0.0, -0.06), handle_end=0.25),
+                  grasp_point=(0.12, 0.0, -0.013), strike_point=(0.29, 0.0, -0.06), handle_end=0.25, part_spots=_MALLET_PARTS),
         mallet,
     ),
     "spatula": (
         ToolShape("spatula", "plastic", "nylon spatula, 0.30 m, blade underside facing −z",
-                  grasp_point=(0.10, 0.0, -0.0045), strike_point=(0.245, 0.0, -0.017)),
+                  grasp_point=(0.10, 0.0, -0.0045), strike_point=(0.245, 0.0, -0.017), part_spots=_SPATULA_PARTS),
         spatula,
     ),
     "screwdriver": (
         ToolShape("screwdriver", "plastic", "flat-blade screwdriver, 0.21 m, tip facing +x",
                   grasp_point=(0.05, 0.0, -0.015), strike_point=(0.21, 0.0, 0.0),
-                  features=screwdriver_features),
+                  features=screwdriver_features, part_spots=_SCREWDRIVER_PARTS),
         screwdriver,
     ),
     "mug": (
         ToolShape("mug", "ceramic", "stoneware mug, 300 ml, handle towards +x, opening up",
-                  grasp_point=(0.08, 0.0, 0.05), strike_point=(0.0, 0.0, -0.05), origin="com"),
+                  grasp_point=(0.08, 0.0, 0.05), strike_point=(0.0, 0.0, -0.05), origin="com", part_spots=_MUG_PARTS),
         mug,
     ),
 }

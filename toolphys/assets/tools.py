@@ -21,7 +21,8 @@ Every shipped mesh is stored in its *tool frame* (metres):
 ``tool.toml`` names the part a person grasps (``human_grasp``) and strikes or cuts with
 (``human_strike``): the parts holding the surface points nearest to its ``grasp_point`` and
 ``strike_point`` (the handle's middle, the hammer face's centre, the knife's edge, …), and may
-list the parts of its ``handle``.
+list the parts of its ``handle``; its ``[part_labels]`` table gives the parts their labels
+(``p3 = "handle"``, `toolphys.assets.part_names`), by which `Tool.part` finds them as well.
 
 User meshes keep the frame they are given in.
 
@@ -49,6 +50,7 @@ import numpy as np
 import trimesh
 
 from toolphys.assets.mesh_io import MESH_SUFFIXES, load_mesh
+from toolphys.assets.part_names import label_parts
 from toolphys.assets.paths import data_dir
 from toolphys.assets.tool_parts import compute_parts, load_parts
 from toolphys.assets.types import Tool
@@ -146,7 +148,10 @@ def _from_folder(folder: Path, density, material) -> Tool:
         material, density = cfg["material"], cfg["density"]
     material, density = _resolve_density(density, material, f"tool '{cfg['name']}'")
     mesh = load_mesh(folder / cfg["mesh"])
-    parts = load_parts(folder / cfg["parts"], mesh)
+    labels = cfg.get("part_labels", {})
+    if not isinstance(labels, dict):
+        raise AssetError(f"tool file '{toml_path}': part_labels must be a table (index name = \"label\")")
+    parts = label_parts(load_parts(folder / cfg["parts"], mesh), labels, f"tool file '{toml_path}'")
     mass, com, inertia = mass_properties(mesh, density)
     blade_normal = cfg.get("blade_normal")
     tool = Tool(

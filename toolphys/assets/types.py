@@ -14,6 +14,7 @@ Frames and units
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
@@ -27,12 +28,15 @@ class Part:
     Attributes
     ----------
     index : position in ``Tool.parts``.
-    name : stable name, ``"p0" … "pN"`` or a descriptive one (``"handle_end"``).
+    name : stable index name, ``"p0" … "pN"``, or a declared feature's (``"edge"``); what
+        ``parts.json``, ``tool.toml``, strategies and results store.
     faces : indices into ``Tool.mesh.faces`` of the faces of this patch.
     center : (3,) point on the surface at the patch centre (m, tool frame).
     normal : (3,) outward unit surface normal at ``center``.
     area : patch area (m²).
     frame : (4, 4) homogeneous transform tool ← part, origin ``center``, z axis ``normal``.
+    label : the name a person reads, from the part's place on the tool (``"handle"``,
+        `toolphys.assets.part_names`); ``name`` when it has none (a user's mesh).
     """
 
     index: int
@@ -42,6 +46,16 @@ class Part:
     normal: np.ndarray
     area: float
     frame: np.ndarray
+    label: str = ""
+
+    def __post_init__(self):
+        if not self.label:
+            object.__setattr__(self, "label", self.name)
+
+    @property
+    def title(self) -> str:
+        """``"handle (p3)"``: the label and the index name, or the name alone when it has no label."""
+        return self.name if self.label == self.name else f"{self.label} ({self.name})"
 
 
 @dataclass
@@ -73,15 +87,34 @@ class Tool:
     blade_normal: np.ndarray | None = None
 
     def part(self, name_or_index) -> Part:
-        """The part with this name or index; `AssetError` listing the valid names otherwise."""
+        """The part with this index, name or label (``3``, ``"p3"``, ``"handle"``), or a band's
+        other side by either name with ``_back`` (``"p3_back"``, ``"handle_back"``,
+        `back_sides`): the same object whichever name is given. `AssetError` listing both kinds
+        of names otherwise."""
+        from toolphys.assets.tool_parts import BACK_SUFFIX, front_name
         from toolphys.errors import AssetError
 
         for p in self.parts:
-            if p.name == name_or_index or p.index == name_or_index:
+            if name_or_index in (p.name, p.label) or p.index == name_or_index:
                 return p
-        raise AssetError(
-            f"tool '{self.name}' has no part {name_or_index!r}; valid: {[p.name for p in self.parts]}"
-        )
+        if isinstance(name_or_index, str) and name_or_index.endswith(BACK_SUFFIX):
+            front = front_name(name_or_index)
+            for back in self.back_sides.values():
+                if front in (front_name(back.name), front_name(back.label)):
+                    return back
+        valid = ", ".join(p.title for p in self.parts)
+        backs = ", ".join(b.title for b in self.back_sides.values())
+        raise AssetError(f"tool '{self.name}' has no part {name_or_index!r}; valid: {valid}"
+                         + (f"; the bands' other sides: {backs}" if backs else ""))
+
+    @cached_property
+    def back_sides(self) -> dict[int, Part]:
+        """The other side of each band a hand has room at, by part index
+        (`toolphys.assets.tool_parts.back_side`), computed once."""
+        from toolphys.assets.tool_parts import back_side
+
+        sides = {p.index: back_side(self.mesh, p) for p in self.parts}
+        return {index: side for index, side in sides.items() if side is not None}
 
 
 @dataclass(frozen=True)

@@ -41,23 +41,17 @@ def _rot_z(a: float) -> np.ndarray:
 
 
 def resolve_part(tool, part):
-    """A `Part` of ``tool`` from a Part, a name, an index or ``"<band>_back"`` (the other side of
-    a band); `PlanningError` listing the valid names otherwise."""
-    from toolphys.assets.tool_parts import BACK_SUFFIX, back_side, front_name
+    """A `Part` of ``tool`` from a Part, an index, a name or label, or either with ``_back`` (the
+    other side of a band): `toolphys.assets.types.Tool.part`; `PlanningError` listing the valid
+    names otherwise."""
+    from toolphys.errors import AssetError
 
     if hasattr(part, "frame") and hasattr(part, "normal"):
         return part
-    for p in tool.parts:
-        if p.name == part or (isinstance(part, int | np.integer) and p.index == int(part)):
-            return p
-    if isinstance(part, str) and part.endswith(BACK_SUFFIX):
-        front = next((p for p in tool.parts if p.name == front_name(part)), None)
-        back = back_side(tool.mesh, front) if front is not None else None
-        if back is not None:
-            return back
-    backs = [p.name + BACK_SUFFIX for p in tool.parts if back_side(tool.mesh, p) is not None]
-    raise PlanningError(f"tool '{tool.name}' has no part {part!r}; valid parts: {[p.name for p in tool.parts]}"
-                        + (f" and the bands' other sides {backs}" if backs else ""))
+    try:
+        return tool.part(int(part) if isinstance(part, np.integer) else part)
+    except AssetError as exc:
+        raise PlanningError(str(exc)) from exc
 
 
 def same_part(a: str, b: str) -> bool:

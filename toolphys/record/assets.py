@@ -20,8 +20,9 @@ def _blueprint(name: str):
 def record_tool(tool, path) -> Path:
     """Log ``tool``: every part a coloured sub-mesh, its centre and outward normal as an arrow.
 
-    Entities: ``/tool/parts/<name>`` (Mesh3D), ``/tool/normals`` (Arrows3D, 20 % of the tool's
-    largest extent long), ``/tool/com`` (Points3D). Lengths in metres, tool frame.
+    Entities: ``/tool/parts/<name>`` (Mesh3D, by index name), ``/tool/normals`` (Arrows3D, 20 % of
+    the tool's largest extent long, labelled ``label (name)``), ``/tool/com`` (Points3D). Lengths
+    in metres, tool frame.
     """
     rec = open_recording(path, "toolphys-assets", _blueprint(f"tool {tool.name}"))
     mesh = tool.mesh
@@ -46,7 +47,7 @@ def record_tool(tool, path) -> Path:
             origins=np.array([p.center for p in tool.parts]),
             vectors=length * np.array([p.normal for p in tool.parts]),
             colors=colors,
-            labels=[p.name for p in tool.parts],
+            labels=[p.title for p in tool.parts],
         ),
         static=True,
     )

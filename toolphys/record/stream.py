@@ -24,9 +24,11 @@ def open_recording(path, application_id: str, blueprint=None) -> rr.RecordingStr
 
 
 def part_colors(n: int):
-    """``n`` distinct RGB colours (uint8, shape (n, 3)) from matplotlib's tab20 map."""
+    """``n`` distinct RGB colours (uint8, shape (n, 3)) from matplotlib's tab20 map: its ten
+    saturated hues first, then their light partners, so that neighbouring indices differ in hue."""
     import matplotlib
     import numpy as np
 
     cmap = matplotlib.colormaps["tab20"]
-    return (np.array([cmap(i % 20)[:3] for i in range(n)]) * 255).astype(np.uint8)
+    order = [2 * (i % 10) + (i // 10) % 2 for i in range(n)]
+    return (np.array([cmap(k)[:3] for k in order]) * 255).astype(np.uint8)

@@ -11,11 +11,19 @@ Entities (task frame, metres; timelines ``step`` and ``time``):
 * ``/scene/table`` — the table top (static).
 * ``/properties/<level>/<name>`` — every registry variable in the table as a time series, the
   dots after the level turned into entity-path slashes (``simulation.energy.kinetic`` →
-  ``/properties/simulation/energy/kinetic``); ``/solver/<column>`` — the solver's diagnostics.
+  ``/properties/simulation/energy/kinetic``); ``/solver/<column>`` — the solver's diagnostics
+  (`SOLVER_COLUMNS`).
+
+The blueprint puts the scene on the left and, on the right, one tab per level (``action``,
+``simulation``, ``effect``) and one for the solver (the ``simulation`` tab open, `OPEN_TAB`):
+in each tab one time-series view per unit (the registry's SI ``unit`` of each variable),
+titled with the quantities it plots and that unit (``contact_force (N)``, ``stress (Pa)``,
+``contact_area (m²)``), so that no plot mixes two units (`logged_series`, `trace_blueprint`).
 """
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -25,9 +33,18 @@ import rerun.blueprint as rrb
 from toolphys.record.stream import open_recording, part_colors
 from toolphys.sim.properties import REGISTRY
 
-__all__ = ["record_trace", "property_entity"]
+__all__ = ["record_trace", "property_entity", "SOLVER_COLUMNS", "OPEN_TAB", "logged_series",
+           "unit_text", "trace_blueprint"]
 
-SOLVER_COLUMNS = ("newton_iterations", "line_search_steps", "min_distance", "wall_time", "kappa")
+#: the solver's diagnostics among the columns of ``Trace.table`` (`toolphys.sim.simulation`) and
+#: their SI units: Newton iterations and line-search steps per step, the closest distance of a
+#: contact pair (m, inf when none is within the barrier's reach), the step's wall time (s) and
+#: the barrier stiffness κ (J/m⁴)
+SOLVER_COLUMNS = {"newton_iterations": "1", "line_search_steps": "1", "min_distance": "m",
+                  "wall_time": "s", "kappa": "J/m^4"}
+
+#: the tab of the blueprint open when the recording is opened
+OPEN_TAB = "simulation"
 
 
 def property_entity(name: str) -> str:
@@ -36,16 +53,43 @@ def property_entity(name: str) -> str:
     return f"/properties/{level}/" + rest.replace(".", "/")
 
 
-def _blueprint(title: str):
+def logged_series(columns) -> list[tuple[str, str, str, str]]:
+    """``(entity path, column, group, unit)`` of every time series `record_trace` logs for a
+    table with these ``columns``: the registry's variables in registry order (group: their
+    level), then the solver's diagnostics (group ``"solver"``, `SOLVER_COLUMNS`)."""
+    columns = set(columns)
+    series = [(property_entity(v.name), v.name, v.level, v.unit) for v in REGISTRY if v.name in columns]
+    return series + [(f"/solver/{c}", c, "solver", unit) for c, unit in SOLVER_COLUMNS.items() if c in columns]
+
+
+def unit_text(unit: str) -> str:
+    """A unit as a title shows it, powers as superscripts: ``"m^2"`` → ``"m²"``."""
+    return re.sub(r"\^(\d)", lambda m: "⁰¹²³⁴⁵⁶⁷⁸⁹"[int(m.group(1))], unit)
+
+
+def _quantity(column: str) -> str:
+    """The quantity a column belongs to: ``simulation.energy.kinetic`` → ``energy``."""
+    parts = column.split(".")
+    return parts[1] if len(parts) > 1 else column
+
+
+def trace_blueprint(title: str, series) -> rrb.Blueprint:
+    """The scene and, per group of `logged_series` ``series``, a tab holding one time-series
+    view per unit, titled ``"<quantities> (<unit>)"`` and showing exactly that unit's series."""
+    tabs = []
+    for group in dict.fromkeys(g for _, _, g, _ in series):
+        views = []
+        for unit in dict.fromkeys(u for _, _, g, u in series if g == group):
+            mine = [(path, column) for path, column, g, u in series if g == group and u == unit]
+            quantities = " · ".join(dict.fromkeys(_quantity(column) for _, column in mine))
+            views.append(rrb.TimeSeriesView(origin="/", contents=[path for path, _ in mine],
+                                            name=f"{quantities} ({unit_text(unit)})"))
+        tabs.append(rrb.Vertical(*views, name=group))
+    names = [tab.name for tab in tabs]
     return rrb.Blueprint(
         rrb.Horizontal(
             rrb.Spatial3DView(origin="/scene", name=title),
-            rrb.Vertical(
-                rrb.TimeSeriesView(origin="/properties/action", name="action"),
-                rrb.TimeSeriesView(origin="/properties/simulation", name="simulation"),
-                rrb.TimeSeriesView(origin="/properties/effect", name="effect"),
-                rrb.TimeSeriesView(origin="/solver", name="solver"),
-            ),
+            rrb.Tabs(*tabs, active_tab=names.index(OPEN_TAB) if OPEN_TAB in names else None),
             column_shares=[3, 2],
         ),
         collapse_panels=True,
@@ -76,11 +120,12 @@ def record_trace(trace, path) -> Path:
     """Write the recording of ``trace`` (a `toolphys.sim.Trace`) to ``path`` and return it."""
     meta = trace.meta
     title = f"{meta.get('task', 'trial')} · {meta.get('demo', '')}".strip(" ·")
-    rec = open_recording(path, "toolphys-trial", _blueprint(title))
+    table = trace.table
+    series = logged_series(table.columns)
+    rec = open_recording(path, "toolphys-trial", trace_blueprint(title, series))
     rec.log("/scene", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
     rec.log("/scene/table", rr.Boxes3D(centers=[[0, 0, -0.001]], half_sizes=[[0.12, 0.12, 0.001]],
                                         colors=[[150, 130, 110]]), static=True)
-    table = trace.table
     times = table["time"].to_numpy() if "time" in table.columns else np.arange(trace.n_frames) * 1e-3
     stress_peak = max((float(np.max(f)) for k in range(trace.n_frames)
                        if (f := trace.vertex_field(k, "von_mises")) is not None and len(f)), default=0.0)
@@ -109,13 +154,8 @@ def record_trace(trace, path) -> Path:
                                                          colors=[[230, 60, 40]]))
     steps = rr.TimeColumn("step", sequence=np.arange(trace.n_frames))
     time_column = rr.TimeColumn("time", duration=times)
-    for var in REGISTRY:
-        if var.name in table.columns:
-            rec.send_columns(property_entity(var.name), indexes=[steps, time_column],
-                             columns=rr.Scalars.columns(scalars=table[var.name].to_numpy().astype(float)))
-    for column in SOLVER_COLUMNS:
-        if column in table.columns:
-            rec.send_columns(f"/solver/{column}", indexes=[steps, time_column],
-                             columns=rr.Scalars.columns(scalars=table[column].to_numpy().astype(float)))
+    for entity, column, _, _ in series:
+        rec.send_columns(entity, indexes=[steps, time_column],
+                         columns=rr.Scalars.columns(scalars=table[column].to_numpy().astype(float)))
     rec.flush()
     return Path(path)

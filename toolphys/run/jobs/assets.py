@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from toolphys.errors import AssetError
+from toolphys.errors import AssetError, ConfigError
 
 SUMMARY = "table of every tool, target, robot and demonstration set; --show NAME records one"
 
@@ -12,6 +12,9 @@ SUMMARY = "table of every tool, target, robot and demonstration set; --show NAME
 def configure(parser):
     parser.add_argument("--show", metavar="NAME", help="write a rerun recording of this tool, target or robot")
     parser.add_argument("--out", type=Path, default=Path("recordings"), help="folder for --show (default recordings/)")
+    parser.add_argument("--png", type=Path, metavar="OUT.png",
+                        help="with --show TOOL: draw the tool's parts, coloured and labelled, to this PNG "
+                             "instead of a recording")
 
 
 def run(args) -> int:
@@ -19,6 +22,10 @@ def run(args) -> int:
 
     from toolphys.assets import summary
 
+    if args.png is not None:
+        if not args.show:
+            raise ConfigError("--png draws the parts of the tool given with --show NAME")
+        return _png(args.show, args.png)
     if args.show:
         return _show(args.show, args.out)
     with pl.Config(tbl_rows=-1, tbl_cols=-1, tbl_width_chars=200, fmt_str_lengths=60,
@@ -27,7 +34,15 @@ def run(args) -> int:
                              ("robots", summary.robots_table), ("demonstrations", summary.demos_table)):
             print(f"\n{title}")
             print(table())
-    print("\nshow one in rerun: python -m toolphys.run assets --show NAME")
+    print("\nshow one in rerun: python -m toolphys.run assets --show NAME; "
+          "draw a tool's parts: python -m toolphys.run assets --show TOOL --png OUT.png")
+    return 0
+
+
+def _png(name: str, path: Path) -> int:
+    from toolphys.record.part_figure import draw_parts
+
+    print(f"wrote {draw_parts(name, path)}")
     return 0
 
 
