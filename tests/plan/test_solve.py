@@ -110,7 +110,7 @@ def test_unreachable_goal_gives_a_status_not_an_exception(planners, hammer, ur5)
 
 def test_unknown_part_gives_an_invalid_status(planners, hammer, goal):
     s = planners["inverse"].solve(hammer, "blade", "face", goal)
-    assert s.status.startswith("invalid") and "valid parts" in s.status
+    assert s.status.startswith("invalid: tool 'box_hammer' has no part 'blade'; valid: handle_top")
 
 
 def test_strategy_round_trips(solved, tmp_path):

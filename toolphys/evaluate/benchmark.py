@@ -12,6 +12,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 import time
 from pathlib import Path
 
@@ -72,6 +73,9 @@ def run(quick: bool, out: Path) -> dict:
     figures = {}
     n = 50 if quick else 400
     for executor in ("serial", "local", "dask"):
+        if executor == "dask" and importlib.util.find_spec("distributed") is None:
+            figures["noop.dask"] = "unavailable: the cluster extra is not installed (pip install -e '.[cluster]')"
+            continue
         for name, value in executor_overhead(executor, n, out).items():
             figures[f"noop.{executor}.{name}"] = value
     throughput = dataset_throughput("walnut", out / "walnut", steps=20 if quick else None,

@@ -1,11 +1,13 @@
 """``python -m toolphys.run bench plan``: planning speed.
 
 Figures (seconds unless named otherwise), all with compiled problems (``compile=True``,
-`toolphys.plan.compiled`) unless the key says ``interpreted``:
+`toolphys.plan.compiled`) unless the key says ``interpreted`` — or the run is ``--quick``, a smoke
+run of this code (its test) on interpreted problems, ``compiled`` false: compiling the problems
+of four robots takes minutes to tens of minutes on a cold cache:
 
 * ``ur5_hammer_<transcription>_<goal_mode>_median_solve`` — median IPOPT wall time of the OCP
   per strategy, UR5 + hammer at 40 knots (12 with ``--quick``), 2 m/s straight down, over 16
-  strategies; ``…_median_strategy`` — the whole `Planner.solve` (IK, the OCP, and for ``in_ocp``
+  strategies (4 with ``--quick``: one roll); ``…_median_strategy`` — the whole `Planner.solve` (IK, the OCP, and for ``in_ocp``
   the two-step warm start), wall time; ``…_median_strategy_cpu`` — the same in CPU seconds of
   this process (what the figure would be on an idle machine: the wall time also counts the other
   processes sharing the cores); ``…_median_strategy_valid`` (and ``…_valid_cpu``) — the same over
@@ -15,8 +17,8 @@ Figures (seconds unless named otherwise), all with compiled problems (``compile=
 * ``ur5_hammer_inverse_two_step_interpreted_median_strategy`` (and ``_cpu``) — the same strategies
   on the interpreted problem, for comparison.
 * ``search_<robot>_seconds`` / ``…_strategies`` / ``…_valid`` — the whole hammer search for
-  each robot, 2 m/s straight down (every part pair, 4 rolls; ``--quick``: 3 × 3 parts, 2 rolls,
-  12 knots), serial, compiled.
+  each robot, 2 m/s straight down (every part pair, 4 rolls; ``--quick``: 2 grasp parts (and
+  their other sides) × the face, 1 roll, 12 knots), serial, compiled.
 * ``load_average`` — the machine's 1-minute load when the benchmark ended (cores: ``cores``).
 
 Target: at most 0.150 s median per strategy with the inverse-dynamics transcription.
@@ -79,13 +81,14 @@ def run(quick: bool, out: Path) -> dict:
     parts = [p.name for p in tool.parts]
     combos = [(tool.human_grasp, tool.human_strike), (parts[0], tool.human_strike), (tool.human_strike, parts[1]),
               (tool.human_grasp, parts[1])]
-    rolls = (0.0, 0.5 * math.pi) if quick else (0.0, 0.5 * math.pi, math.pi, 1.5 * math.pi)
-    figures: dict = {"knots": knots, "cores": os.cpu_count()}
+    rolls = (0.0,) if quick else (0.0, 0.5 * math.pi, math.pi, 1.5 * math.pi)
+    compiled = not quick
+    figures: dict = {"knots": knots, "cores": os.cpu_count(), "compiled": compiled}
     ur5 = load_robot("ur5")
     goal = _goal(ur5)
     for transcription in ("inverse", "forward"):
         start = time.perf_counter()
-        planner = Planner(ur5, knots=knots, transcription=transcription, compile=True)
+        planner = Planner(ur5, knots=knots, transcription=transcription, compile=compiled)
         for mode in ("two_step", "in_ocp"):
             planner.ocp("two_step")
             planner.ocp(mode)
@@ -94,16 +97,16 @@ def run(quick: bool, out: Path) -> dict:
             for name, value in _strategies(planner, tool, goal, combos, rolls, mode).items():
                 figures[f"{key}_{name}"] = value
             start = time.perf_counter()
-    interpreted = Planner(ur5, knots=knots, transcription="inverse")
-    for name, value in _strategies(interpreted, tool, goal, combos, rolls, "two_step").items():
-        if name.startswith("median_strategy"):
-            figures[f"ur5_hammer_inverse_two_step_interpreted_{name}"] = value
+    if compiled:  # the interpreted problem beside the compiled one (a quick run has only it)
+        interpreted = Planner(ur5, knots=knots, transcription="inverse")
+        for name, value in _strategies(interpreted, tool, goal, combos, rolls, "two_step").items():
+            if name.startswith("median_strategy"):
+                figures[f"ur5_hammer_inverse_two_step_interpreted_{name}"] = value
     for name in ("ur5", "baxter_right", "human_arm", "panda"):
         robot = load_robot(name)
-        kwargs = {"affordances": parts[:3], "functionals": [tool.human_strike, *parts[:2]], "rolls": (0.0, 0.5 * math.pi)} \
-            if quick else {}
+        kwargs = {"affordances": parts[:2], "functionals": [tool.human_strike], "rolls": rolls} if quick else {}
         start = time.perf_counter()
-        result = search(robot, tool, _goal(robot), knots=knots, compile=True, **kwargs)
+        result = search(robot, tool, _goal(robot), knots=knots, compile=compiled, **kwargs)
         figures[f"search_{name}_seconds"] = round(time.perf_counter() - start, 2)
         figures[f"search_{name}_strategies"] = result.table.height
         figures[f"search_{name}_valid"] = result.table.filter(pl.col("status") == "ok").height
