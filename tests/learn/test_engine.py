@@ -3,19 +3,21 @@ import pytest
 import sympy
 
 from toolphys.errors import LearnError
-from toolphys.learn.engine import OperonEngine, operon_tree_to_sympy
+from toolphys.learn.engine import DEFAULT_OPERATORS, OperonEngine, operon_tree_to_sympy
+from toolphys.learn.feynman import FEYNMAN_OPERATORS
 from toolphys.learn.fitting import fit_expression, fit_front
 from toolphys.learn.formulas import LAWS, QUICK_LAWS
 from toolphys.learn.recovery import is_exact_recovery
 
 
-def test_tree_translation_matches_operon_evaluation():
+@pytest.mark.parametrize("operators", [DEFAULT_OPERATORS, FEYNMAN_OPERATORS], ids=["default", "feynman"])
+def test_tree_translation_matches_operon_evaluation(operators):
     from pyoperon.sklearn import SymbolicRegressor
 
     rng = np.random.default_rng(0)
     X = rng.uniform(0.5, 3.0, (100, 3))
     y = X[:, 0] - X[:, 1] / X[:, 2] + np.sqrt(X[:, 2]) * np.sin(X[:, 0])
-    reg = SymbolicRegressor(allowed_symbols="add,sub,mul,div,square,sqrt,pow,sin,cos,constant,variable", objectives=["r2", "length"],
+    reg = SymbolicRegressor(allowed_symbols=",".join((*operators, "constant", "variable")), objectives=["r2", "length"],
                             population_size=100, generations=30, max_evaluations=5000, n_threads=1, random_state=3)
     reg.fit(X, y)
     symbols = sympy.symbols("a b c")
@@ -25,7 +27,7 @@ def test_tree_translation_matches_operon_evaluation():
     for model in reg.pareto_front_:
         ours = sympy.lambdify(symbols, operon_tree_to_sympy(model["tree"], table), "numpy")(*X.T)
         theirs = reg.evaluate_model(model["tree"], X)
-        assert np.allclose(np.broadcast_to(ours, theirs.shape), theirs, rtol=1e-5, atol=1e-5)
+        assert np.allclose(np.broadcast_to(ours, theirs.shape), theirs, rtol=1e-5, atol=1e-5, equal_nan=True)
 
 
 def test_same_seed_same_front_and_other_seed_differs(small_engine):

@@ -1,3 +1,7 @@
+import subprocess
+import sys
+import textwrap
+
 import numpy as np
 import sympy
 
@@ -52,3 +56,40 @@ def test_round_candidates_and_tidy():
     assert round_candidates(8987.0) == []
     k1, k2 = sympy.symbols("k1 k2")
     assert tidy(sympy.Float(-1.42) * k1 * k2 / (sympy.Float(-1.42) * k1 - sympy.Float(1.42) * k2)) == k1 * k2 / (k1 + k2)
+
+
+def test_a_rounding_that_collapses_the_law_has_its_merged_constant_rounded_too():
+    """``cos(c t)`` with ``c → 0`` merges two terms of ``x²``: their sum is tested again."""
+    X, rng = _data()
+    y = X[:, 0] ** 2 / 2 + X[:, 0] * X[:, 1]
+    y = y + 0.01 * np.sqrt(np.mean(y**2)) * rng.standard_normal(y.size)
+    F = sympy.Float
+    law = refit_and_simplify(F(0.31) * x**2 + F(0.2) * x**2 * sympy.cos(F(0.01) * t) + F(1.01) * x * t, ("x", "t"), X, y)
+    assert law.expr == x**2 / 2 + x * t
+
+
+def test_a_power_of_an_exponential_is_one_exponential():
+    F = sympy.Float
+    assert tidy(sympy.exp(F(-0.25) * t) ** (F(2.0) * t)) == sympy.exp(F(-0.5) * t**2)
+    assert tidy(sympy.exp(t) ** 2) == sympy.exp(2 * t)
+
+
+def test_a_power_to_a_float_exponent_is_not_cancelled():
+    """Made exact, the exponent 0.6006... has a numerator near 2^52, and sympy's cancel raises a
+    rational to it; run in a child process with 2 GB of address space so a regression fails
+    with a MemoryError instead of exhausting the machine."""
+    code = textwrap.dedent(
+        """
+        import resource
+        resource.setrlimit(resource.RLIMIT_AS, (2 * 1024**3, 2 * 1024**3))
+        import sympy
+        from toolphys.learn.simplify import tidy
+        v, c, rho = sympy.symbols("v c rho_c_0")
+        F = sympy.Float
+        law = rho * (F(0.9047) / (F(1.0832) - F(1.0406) * v**2 / c**2) ** F(0.600612580776215) + F(0.1378))
+        assert tidy(law) == law
+        print("ok")
+        """
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0 and done.stdout.strip() == "ok", done.stderr[-2000:]

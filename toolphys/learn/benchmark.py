@@ -6,12 +6,19 @@ Figures:
   the law set (:mod:`toolphys.learn.formulas`; ``--quick``: its small subset) recovered exactly
   (:mod:`toolphys.learn.recovery`) by :func:`fit_expression` with the default engine, 200 rows;
 * ``median_fit_seconds``: median wall time of one fit;
+* ``feynman.units.*`` and ``feynman.plain.*``: the Feynman set with units
+  (:mod:`toolphys.learn.feynman`; ``--quick``: its four-law subset), 200 rows, at 0 % and 1 %
+  noise, fitted with the units (the Buckingham-π search) and without (the plain engine), the two
+  fits of each data set one after the other, same operators (:data:`FEYNMAN_OPERATORS`), seed
+  and per-fit wall-clock budget ``feynman.budget_seconds`` (:data:`FEYNMAN_BUDGET`;
+  ``--quick``: :data:`QUICK_FEYNMAN_BUDGET`): ``recovery_rate_noise_free``,
+  ``recovery_rate_noise_1pct`` and ``median_fit_seconds`` of each;
 * ``idsr.*`` and ``plain.*``: :func:`compare_with_idsr` on the planted-chain dataset;
 * ``walnut.*``: IDSR wall time and laws on the walnut dataset, when it has been simulated to
   :data:`WALNUT_DATASET` (``python -m toolphys.run dataset --task walnut --seed 0 --out
   runs/dataset-walnut``; constant columns are left out).
 
-Per-law results are written to ``recovery.json`` in the output folder.
+Per-law results are written to ``recovery.json`` and ``feynman.json`` in the output folder.
 """
 
 from __future__ import annotations
@@ -23,15 +30,20 @@ from pathlib import Path
 import numpy as np
 
 from toolphys.learn.engine import OperonEngine
+from toolphys.learn.feynman import FEYNMAN_LAWS, FEYNMAN_OPERATORS, QUICK_FEYNMAN_LAWS
 from toolphys.learn.fitting import fit_expression
 from toolphys.learn.formulas import LAWS, QUICK_LAWS
 from toolphys.learn.plain_symbolic_regression import compare_with_idsr
 from toolphys.learn.recovery import is_exact_recovery
 from toolphys.learn.synthetic import planted_dataset
 
-__all__ = ["run", "recovery_table", "walnut_figures", "WALNUT_DATASET"]
+__all__ = ["run", "recovery_table", "recovery_figures", "walnut_figures", "WALNUT_DATASET", "FEYNMAN_BUDGET", "QUICK_FEYNMAN_BUDGET"]
 
 NOISE_LEVELS = (0.0, 0.01)
+
+#: per-fit wall-clock budget (s) of the Feynman recovery, and of its ``--quick`` run
+FEYNMAN_BUDGET = 20.0
+QUICK_FEYNMAN_BUDGET = 4.0
 
 #: where the dataset job writes the default walnut dataset (toolphys.evaluate.dataset)
 WALNUT_DATASET = Path("runs/dataset-walnut/dataset.parquet")
@@ -53,28 +65,56 @@ def walnut_figures(path: Path = WALNUT_DATASET, *, n_seeds: int = 3) -> dict:
     return figures
 
 
-def recovery_table(laws, *, rows: int = 200, max_time: float = 30.0, seed: int = 0, engine: OperonEngine | None = None) -> list[dict]:
-    """One record per (law, noise level): found law, exact or not, seconds."""
+def recovery_table(
+    laws,
+    *,
+    rows: int = 200,
+    max_time: float = 30.0,
+    seed: int = 0,
+    engine: OperonEngine | None = None,
+    methods: tuple[str, ...] = ("plain",),
+) -> list[dict]:
+    """One record per (law, noise level, method): found law, exact or not, seconds.
+
+    ``methods``: ``"plain"`` fits without units, ``"units"`` with each law's units (the
+    Buckingham-π search); the methods fit the same data set one after the other.
+    """
     records = []
     for law in laws:
         for noise in NOISE_LEVELS:
             X, y = law.sample(rows, noise=noise, seed=seed + 1)
-            start = time.perf_counter()
-            found = fit_expression(X, y, law.names, seed=seed, max_time=max_time, engine=engine)
-            seconds = time.perf_counter() - start
             points = {name: X[:, j] for j, name in enumerate(law.names)}
-            records.append(
-                {
-                    "law": law.name,
-                    "truth": law.formula,
-                    "noise": noise,
-                    "found": str(found),
-                    "loss": found.loss,
-                    "exact": bool(is_exact_recovery(found.sympy(), law.sympy(), points)),
-                    "seconds": seconds,
-                }
-            )
+            for method in methods:
+                units = {"units": law.input_units, "target_unit": law.target_unit} if method == "units" else {}
+                start = time.perf_counter()
+                found = fit_expression(X, y, law.names, target=law.target, seed=seed, max_time=max_time, engine=engine, **units)
+                seconds = time.perf_counter() - start
+                records.append(
+                    {
+                        "law": law.name,
+                        "truth": law.formula,
+                        "method": method,
+                        "noise": noise,
+                        "found": str(found),
+                        "loss": found.loss,
+                        "complexity": found.complexity,
+                        "exact": bool(is_exact_recovery(found.sympy(), law.sympy(), points)),
+                        "seconds": seconds,
+                    }
+                )
     return records
+
+
+def recovery_figures(records: list[dict]) -> dict:
+    """Exact-recovery rate at each noise level, overall, and the median and largest seconds per fit."""
+    rate = {noise: float(np.mean([r["exact"] for r in records if r["noise"] == noise])) for noise in NOISE_LEVELS}
+    return {
+        "recovery_rate_noise_free": rate[0.0],
+        "recovery_rate_noise_1pct": rate[0.01],
+        "recovery_rate": float(np.mean([r["exact"] for r in records])),
+        "median_fit_seconds": float(np.median([r["seconds"] for r in records])),
+        "max_fit_seconds": float(np.max([r["seconds"] for r in records])),
+    }
 
 
 def run(quick: bool, out: Path) -> dict:
@@ -83,15 +123,15 @@ def run(quick: bool, out: Path) -> dict:
     records = recovery_table(laws)
     out = Path(out)
     (out / "recovery.json").write_text(json.dumps(records, indent=2))
-    rate = {noise: float(np.mean([r["exact"] for r in records if r["noise"] == noise])) for noise in NOISE_LEVELS}
-    figures = {
-        "laws": len(laws),
-        "recovery_rate_noise_free": rate[0.0],
-        "recovery_rate_noise_1pct": rate[0.01],
-        "recovery_rate": float(np.mean([r["exact"] for r in records])),
-        "median_fit_seconds": float(np.median([r["seconds"] for r in records])),
-        "max_fit_seconds": float(np.max([r["seconds"] for r in records])),
-    }
+    figures = {"laws": len(laws), **recovery_figures(records)}
+    feynman = QUICK_FEYNMAN_LAWS if quick else FEYNMAN_LAWS
+    budget = QUICK_FEYNMAN_BUDGET if quick else FEYNMAN_BUDGET
+    records = recovery_table(feynman, max_time=budget, engine=OperonEngine(operators=FEYNMAN_OPERATORS), methods=("units", "plain"))
+    (out / "feynman.json").write_text(json.dumps(records, indent=2))
+    figures.update({"feynman.laws": len(feynman), "feynman.budget_seconds": budget})
+    for method in ("units", "plain"):
+        own = recovery_figures([r for r in records if r["method"] == method])
+        figures.update({f"feynman.{method}.{key}": own[key] for key in ("recovery_rate_noise_free", "recovery_rate_noise_1pct", "median_fit_seconds")})
     comparison = compare_with_idsr(planted_dataset(200, noise=0.01, seed=0), n_seeds=1 if quick else 3)
     (out / "idsr_vs_plain.json").write_text(json.dumps(comparison, indent=2))
     for method, values in comparison.items():

@@ -48,6 +48,7 @@ def _apply(name: str, args: list[sympy.Expr]) -> sympy.Expr:
         "Cos": sympy.cos,
         "Tan": sympy.tan,
         "Tanh": sympy.tanh,
+        "Asin": sympy.asin,
         "Exp": sympy.exp,
         "Log": sympy.log,
         "Logabs": lambda a: sympy.log(sympy.Abs(a)),

@@ -8,7 +8,7 @@ uniformly in physically sensible ranges (SI units). Each :class:`Law` generates 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import sympy
@@ -28,15 +28,29 @@ class Law:
         The law in sympy syntax over the variable names.
     ranges : dict
         Variable name -> (low, high), the uniform sampling range.
+    units : dict
+        Variable name -> SI unit string (:mod:`toolphys.learn.units`); empty for a law without units.
+    target : str
+        The explained variable's name (``''`` when unnamed).
+    target_unit : str or None
+        Its unit string (``None`` for a law without units).
     """
 
     name: str
     formula: str
     ranges: dict
+    units: dict = field(default_factory=dict)
+    target: str = ""
+    target_unit: str | None = None
 
     @property
     def names(self) -> tuple[str, ...]:
         return tuple(self.ranges)
+
+    @property
+    def input_units(self) -> tuple[str, ...] | None:
+        """The inputs' unit strings in ``names`` order (``None`` for a law without units)."""
+        return tuple(self.units[name] for name in self.names) if self.units else None
 
     def sympy(self) -> sympy.Expr:
         """The law as a sympy expression."""

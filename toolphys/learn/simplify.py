@@ -14,7 +14,9 @@ with ``RSS_0`` the residual sum of squares with every constant free, ``RSS_r`` t
 constants fixed so far, and ``RSS_floor = n · var(y) · NMSE_FLOOR`` the level below which residuals
 are floating-point round-off (noise-free data). So a fitted ``0.9999·x`` becomes ``x`` and
 ``x**2.0003`` becomes ``x**2`` when, and only when, the data say so. Quotients are also cancelled
-(:func:`tidy`) before and after.
+(:func:`tidy`) before and after. When the roundings collapse the law (``sin(0·x)`` vanishes,
+``c1·x + c2·x`` merge), the collapsed law is refitted and simplified again, so that a merged
+constant is tested too.
 """
 
 from __future__ import annotations
@@ -65,9 +67,14 @@ def tidy(expr: sympy.Expr) -> sympy.Expr:
     The floats are made exact rationals, ``cancel(together(·))`` is applied and the rationals are
     made floats again. This removes redundant constants a search leaves in quotients, e.g.
     ``0.85 k1 k2 / (0.85 k1 + 0.85 k2)`` becomes ``k1 k2 / (k1 + k2)``. Laws with functions
-    other than powers are returned unchanged.
+    other than powers, or with a power to a floating-point exponent, are not cancelled (an exact
+    ``(1.08 - v²/c²)**0.6006`` has an exponent of numerator ~2⁵², and sympy's ``cancel`` raises
+    a rational to that power: the memory runs out). In every law a power of an exponential is
+    merged, ``exp(a)**b = exp(a·b)`` (true for real ``a`` and ``b``), so that
+    ``exp(-0.44 θ)**(1.15 θ)`` has one constant, ``exp(-0.50 θ²)``, which can be rounded.
     """
-    if expr.atoms(sympy.Function):
+    expr = expr.replace(lambda e: e.is_Pow and isinstance(e.base, sympy.exp), lambda e: sympy.exp(e.base.args[0] * e.exp))
+    if expr.atoms(sympy.Function) or any(isinstance(power.exp, sympy.Float) for power in expr.atoms(sympy.Pow)):
         return expr
     exact = expr.xreplace({f: sympy.Rational(f) for f in expr.atoms(sympy.Float)})
     try:
@@ -162,6 +169,7 @@ def refit_and_simplify(
     problem = _Problem(expr_p, params, inputs, np.asarray(X, dtype=float), y)
     free = np.ones(len(params), dtype=bool)
     p, rss0 = problem.fit(start, free)
+    unrounded = p.copy()
     if not np.isfinite(rss0):
         return None
     floor = problem.n * float(np.var(y)) * NMSE_FLOOR
@@ -193,4 +201,8 @@ def refit_and_simplify(
     loss = nmse(y, problem.values(p))
     if not np.isfinite(loss):
         return None
+    if fixed and tree_size(law) < tree_size(tidy(expr_p.xreplace({s: sympy.Float(float(v)) for s, v in zip(params, unrounded, strict=True)}))):
+        # a rounding collapsed the law (sin(0·x) vanished, 1/3·x + c·x merged): the merged
+        # constants are refitted and tested for rounding in the smaller law they now form
+        return refit_and_simplify(law, inputs, X, y, round_below=round_below) or FittedLaw(expr=law, loss=loss)
     return FittedLaw(expr=law, loss=loss)
