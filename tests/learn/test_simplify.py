@@ -75,9 +75,10 @@ def test_a_power_of_an_exponential_is_one_exponential():
 
 
 def test_a_power_to_a_float_exponent_is_not_cancelled():
-    """Made exact, the exponent 0.6006... has a numerator near 2^52, and sympy's cancel raises a
-    rational to it; run in a child process with 2 GB of address space so a regression fails
-    with a MemoryError instead of exhausting the machine."""
+    """A law of a Feynman fit (II.13.23): made exact, its exponent has a numerator near 2^52 and
+    sympy's cancel raises a rational to it, which took 18 GB before the machine killed the run.
+    Run in a child process with 2 GB of address space, so that a regression fails with a
+    MemoryError instead of exhausting the machine."""
     code = textwrap.dedent(
         """
         import resource
@@ -86,7 +87,8 @@ def test_a_power_to_a_float_exponent_is_not_cancelled():
         from toolphys.learn.simplify import tidy
         v, c, rho = sympy.symbols("v c rho_c_0")
         F = sympy.Float
-        law = rho * (F(0.9047) / (F(1.0832) - F(1.0406) * v**2 / c**2) ** F(0.600612580776215) + F(0.1378))
+        base = F(0.96112206423883262) - F(0.96112206423884683) * v**2 / c**2
+        law = rho * (F(0.98036833090369935) * base ** F(-0.4999999999999743) + F(-3.6834840211742679e-14))
         assert tidy(law) == law
         print("ok")
         """
