@@ -12,7 +12,7 @@ from toolphys.evaluate.cosimulation import arm_setup, joint_reference, tracking_
 from toolphys.evaluate.execution import UNTRACKED_SHARE, execute
 from toolphys.evaluate.tool_motion import strategy_motion, strategy_vkc
 from toolphys.goal import GoalSpec
-from toolphys.plan import Planner
+from toolphys.plan import Planner, effective_mass
 from toolphys.sim.arm_dynamics import ArmDynamics
 from toolphys.sim.scene import TargetBody
 from toolphys.sim.simulation import simulate
@@ -96,6 +96,11 @@ def test_a_co_simulated_strike_conserves_momentum_and_records_the_arm(strike, tm
                    "arm.tracking_error", "grasp.deflection"):
         assert column in trace.table.columns
     assert trace.meta["arm"]["controller"]["robot"] == "ur5"
+    last = trace.table.row(-1, named=True)  # the mass behind the face is the chain's at the arm's joints
+    q = np.array([last[f"arm.q.{name}"] for name in ur5.model.names[1:]])
+    velocity = np.array([last[f"action.velocity.{axis}"] for axis in "xyz"])
+    assert last["action.effective_mass"] == pytest.approx(effective_mass(vkc, q, velocity), rel=1e-9)
+    assert last["action.kinetic_energy"] == pytest.approx(0.5 * last["action.effective_mass"] * last["action.velocity"]**2)
 
 
 def _target_mass(target):

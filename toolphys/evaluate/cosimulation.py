@@ -24,6 +24,8 @@ run the plan (`toolphys.sim.arm_drive`):
 
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 
 from toolphys.errors import EvaluationError
@@ -98,6 +100,7 @@ def arm_setup(strategy, vkc, *, workspace=None, spec=None, substeps: int = SUBST
         made for the planned grasp.
     """
     from toolphys.assets.controllers import load_controller
+    from toolphys.plan.operational_inertia import effective_mass
     from toolphys.plan.vkc import build_vkc
     from toolphys.sim.arm_drive import ArmDrive, ArmSetup
     from toolphys.sim.arm_dynamics import ArmDynamics
@@ -113,7 +116,8 @@ def arm_setup(strategy, vkc, *, workspace=None, spec=None, substeps: int = SUBST
         swing = ArmDynamics(held.model, held.joint, held.joint_T_tool, reference.q[0], reference.qdot[0])
         swing.follow(controller, 0.0, t0, dt / substeps)
         arm = ArmDynamics(held.robot.model, held.joint, held.joint_T_tool, swing.q, swing.v)
-        return ArmDrive(arm, controller, workspace.target_position, substeps=substeps, slip_force=spec.slip_force)
+        return ArmDrive(arm, controller, workspace.target_position, substeps=substeps, slip_force=spec.slip_force,
+                        chain_effective_mass=partial(effective_mass, held))
 
     return ArmSetup(grasp_stiffness=spec.grasp_stiffness, grasp_damping=spec.grasp_damping(vkc.tool.mass),
                     build=build, meta={"robot": strategy.robot, "controller": spec.to_dict(), "substeps": int(substeps),

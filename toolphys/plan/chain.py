@@ -40,6 +40,11 @@ class Chain:
     box_heights : ``(q, box) → z`` (8,): world heights of the tool's box corners (m),
         ``z_i = p_j,z + (R_j c_i)_z`` with ``(R_j, p_j)`` the joint's world placement.
     rnea : ``(q, v, a, payload) → τ``;  aba : ``(q, v, τ, payload) → a``.
+    mobility : ``(q, functional, payload, d) → μ = d̂ᵀ J M⁻¹ Jᵀ d̂`` (1/kg), ``d̂ = d/|d|``: the
+        inverse of the effective mass at the functional frame along ``d``
+        (`toolphys.plan.operational_inertia`), tool included; ``M⁻¹ Jᵀ d̂`` is the difference of
+        two articulated-body solves at zero velocity, under ``Jᵀ d̂`` and under no torque, in which
+        gravity cancels.
     """
 
     def __init__(self, robot):
@@ -66,6 +71,11 @@ class Chain:
         body = self._payload(payload)
         self.rnea = ca.Function("rnea_payload", [q, v, a, payload], [dyn.rnea_expr(q, v, a, body)])
         self.aba = ca.Function("aba_payload", [q, v, a, payload], [dyn.aba_expr(q, v, a, body)])
+        d = ca.SX.sym("d", 3)
+        u = d / ca.norm_2(d)
+        zero = ca.SX.zeros(self.nv)
+        x = dyn.aba_expr(q, zero, J.T @ u, body) - dyn.aba_expr(q, zero, zero, body)
+        self.mobility = ca.Function("mobility", [q, functional, payload, d], [u.T @ (J @ x)])
 
     def _payload(self, w) -> Payload:
         inertia = ca.vertcat(

@@ -26,6 +26,11 @@ gives no usable goal (no convergence, a singular Jacobian, or a goal velocity be
 limits) — or always, with ``exhaustive=True``. Step 2 is the minimum-norm joint velocity producing the tool velocity::
 
     q̇_g = Jᵀ (J Jᵀ)⁻¹ v_tool,   J = ∂p_f/∂q (3×n)                (paper eq. 10)
+
+For a goal on momentum or kinetic energy (`toolphys.goal`), ``v_tool`` is the velocity that
+delivers it with the chain's effective mass at ``q_g`` along ``v̂``
+(``GoalSpec.velocity_at(1 / μ(q_g))``, ``μ`` = `Chain.mobility`, tool included): the pose comes
+first, the speed follows from the mass the pose puts behind the contact.
 """
 
 from __future__ import annotations
@@ -37,6 +42,7 @@ import numpy as np
 
 from toolphys.errors import PlanningError
 from toolphys.plan.interrupt import solve_interruptibly
+from toolphys.plan.operational_inertia import SINGULAR_MOBILITY
 
 __all__ = ["GoalIK", "IKResult", "goal_velocity", "normal_plane", "IPOPT_QUIET"]
 
@@ -72,6 +78,7 @@ class IKResult:
     message: str
     position_error: float
     angle_error: float
+    effective_mass: float = float("nan")
 
 
 class GoalIK:
@@ -124,21 +131,22 @@ class GoalIK:
         return [np.clip(robot.q0, self.lbx, self.ubx)] + [rng.uniform(lo, hi) for _ in range(n - 1)]
 
     def solve(self, functional: np.ndarray, box: np.ndarray, goal, *, n_seeds: int = 6, seed: int = 0,
-              q_ref: np.ndarray | None = None, exhaustive: bool = False) -> IKResult:
+              q_ref: np.ndarray | None = None, exhaustive: bool = False, payload: np.ndarray | None = None) -> IKResult:
         """Best goal pose over ``n_seeds`` seeds and its goal velocity (see module docstring).
 
         ``exhaustive=False`` stops after the first seed (the reference pose) when it gives a usable
         goal; ``True`` solves every seed and keeps the best.
 
         ``functional`` is `toolphys.plan.chain.functional_values` of the VKC, ``box`` its
-        `toolphys.plan.vkc.VKC.box_values`; ``goal`` a GoalSpec.
+        `toolphys.plan.vkc.VKC.box_values`, ``payload`` its ``payload_values`` (needed for a goal
+        on momentum or energy, whose speed depends on the effective mass); ``goal`` a GoalSpec.
         Never raises for an unreachable goal: the result says why it failed.
         """
         robot = self.chain.robot
-        speed = goal.speed
-        if speed <= 0:
-            raise PlanningError("GoalSpec.v_tool must be non-zero to define the goal orientation (d_tool is measured from it)")
-        v_hat = goal.v_tool / speed
+        v_hat = goal.direction
+        if goal.quantity != "action.velocity" and payload is None:
+            raise PlanningError(f"GoalIK: a goal on {goal.quantity} needs the tool's payload (VKC.payload_values) "
+                                "for the effective mass")
         e1, e2 = normal_plane(goal.v_tool)
         sin_d = np.sin(goal.d_tool)
         ref = robot.q0 if q_ref is None else q_ref
@@ -160,20 +168,28 @@ class GoalIK:
             if pos_err > 1e-5 or ang_err > 1e-4:
                 continue
             J = np.array(self.chain.functional_jacobian(q, functional))
+            mass = self.effective_mass(q, functional, payload, v_hat) if payload is not None else float("nan")
             try:
-                qdot = goal_velocity(J, goal.v_tool)
+                qdot = goal_velocity(J, goal.v_tool if goal.quantity == "action.velocity" else goal.velocity_at(mass))
             except PlanningError:
                 continue
             ratio = float(np.max(np.abs(qdot) / robot.v_max))
-            candidates.append((ratio > 1.0, float(sol["f"]), q, qdot, pos_err, ang_err, ratio))
+            candidates.append((ratio > 1.0, float(sol["f"]), q, qdot, pos_err, ang_err, ratio, mass))
             if i == 0 and ratio <= 1.0 and not exhaustive:
                 break
         if not candidates:
             return IKResult(ref.copy(), np.zeros_like(ref), False,
                             f"unreachable: no IK solution places the functional part at {goal.contact_point.tolist()} "
                             f"with angle {goal.d_tool:.3f} rad to v_tool ({n_seeds} seeds)", np.inf, np.inf)
-        too_fast, _, q, qdot, pos_err, ang_err, ratio = min(candidates, key=lambda c: (c[0], c[1]))
+        too_fast, _, q, qdot, pos_err, ang_err, ratio, mass = min(candidates, key=lambda c: (c[0], c[1]))
         if too_fast:
             return IKResult(q, qdot, False,
-                            f"velocity limit: the goal joint velocity needs {ratio:.2f}× the joint speed limit", pos_err, ang_err)
-        return IKResult(q, qdot, True, "ok", pos_err, ang_err)
+                            f"velocity limit: the goal joint velocity needs {ratio:.2f}× the joint speed limit", pos_err,
+                            ang_err, mass)
+        return IKResult(q, qdot, True, "ok", pos_err, ang_err, mass)
+
+    def effective_mass(self, q, functional, payload, direction) -> float:
+        """The chain's effective mass (kg) at the functional frame along ``direction`` at ``q``,
+        tool included (``1 / Chain.mobility``; ``inf`` where the chain cannot move the frame that way)."""
+        mobility = float(self.chain.mobility(q, functional, payload, direction))
+        return float("inf") if mobility <= SINGULAR_MOBILITY else 1.0 / mobility

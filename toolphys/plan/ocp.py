@@ -10,7 +10,12 @@ Problem, with ``N`` knots, step ``h = T / N``, states ``(q_k, v_k)``, ``k = 0…
           z_f(q_k), z_ee(q_k), z_box(q_k) ≥ table + clearance,  |p_f(q_k) − c_t| ≥ r_t   for 0 < k < N
           z_ee(q_N), z_box(q_N) ≥ table
           goal "two_step": q_N = q_g, v_N = q̇_g   (from `toolphys.plan.ik.GoalIK`)
-          goal "in_ocp":   p_f(q_N) = p_g,  ∠(n_f(q_N), v̂) = d_tool,  J(q_N) v_N = v_tool
+          goal "in_ocp":   p_f(q_N) = p_g,  ∠(n_f(q_N), v̂) = d_tool,  J(q_N) v_N = v̂ · a μ(q_N)^b
+
+In the in-OCP goal the speed at contact follows from the chain's effective mass at the final
+knot, ``1/μ(q_N)`` (`toolphys.plan.chain.Chain.mobility`), through the goal's speed law
+``s = a μ^b`` (`toolphys.goal`): ``b = 0`` is the plain velocity goal, ``b = 1`` one on momentum,
+``b = ½`` one on kinetic energy. ``a`` and ``b`` are parameters, so one built problem serves all three.
 
 The angle condition is not imposed as the paper's ``n_f·v̂ = cos d_tool``: at ``d_tool = 0`` (the
 usual strike, normal along the velocity) that is the maximum of ``n_f·v̂``, its gradient vanishes
@@ -132,13 +137,13 @@ class OCP:
         T = S.sym("T")
         phi = S.sym("phi")  # azimuth of the functional normal about v̂ (in-OCP goal only)
         x = ca.vertcat(ca.vec(Q), ca.vec(V), ca.vec(A), T, phi)
-        sizes = {"payload": 10, "functional": 12, "q_goal": nv, "v_goal": nv, "p_goal": 3, "v_tool": 3, "e1": 3,
-                 "e2": 3, "cos_d": 1, "sin_d": 1, "centre": 3, "radius": 1, "table": 1, "box": 24}
+        sizes = {"payload": 10, "functional": 12, "q_goal": nv, "v_goal": nv, "p_goal": 3, "v_hat": 3, "e1": 3,
+                 "e2": 3, "speed_scale": 1, "speed_exponent": 1, "cos_d": 1, "sin_d": 1, "centre": 3, "radius": 1, "table": 1, "box": 24}
         p = S.sym("p", sum(sizes.values()))
         offsets = np.cumsum([0, *sizes.values()])
         par = {name: p[int(offsets[i]):int(offsets[i + 1])] for i, name in enumerate(sizes)}
         payload, functional, q_goal, v_goal = par["payload"], par["functional"], par["q_goal"], par["v_goal"]
-        p_goal, v_tool, e1, e2 = par["p_goal"], par["v_tool"], par["e1"], par["e2"]
+        p_goal, v_hat, e1, e2 = par["p_goal"], par["v_hat"], par["e1"], par["e2"]
         cos_d, sin_d, centre, radius, table = par["cos_d"], par["sin_d"], par["centre"], par["radius"], par["table"]
         box = par["box"]
         h = T / N
@@ -181,8 +186,10 @@ class OCP:
             add(P_f[:, N] - p_goal, 0.0, 0.0)
             n_N = N_f[:, N]
             add(ca.vertcat(ca.dot(n_N, e1) - sin_d * ca.cos(phi), ca.dot(n_N, e2) - sin_d * ca.sin(phi)), 0.0, 0.0)
-            add(cos_d * ca.dot(n_N, v_tool) / ca.norm_2(v_tool), 0.0, np.inf)
-            add(chain.functional_jacobian(Q[:, N], functional) @ V[:, N] - v_tool, 0.0, 0.0)
+            add(cos_d * ca.dot(n_N, v_hat), 0.0, np.inf)
+            mobility = chain.mobility(Q[:, N], functional, payload, v_hat)
+            speed = par["speed_scale"] * mobility ** par["speed_exponent"]
+            add(chain.functional_jacobian(Q[:, N], functional) @ V[:, N] - speed * v_hat, 0.0, 0.0)
 
         Wq, Wu = ca.DM(self.W_qdot), ca.DM(self.W_u)
         C_qdot = h * ca.sum2(ca.sum1(Wq * V[:, 1:] ** 2))
@@ -258,8 +265,9 @@ class OCP:
         qg = np.zeros(self.nv) if q_goal is None else q_goal
         vg = np.zeros(self.nv) if v_goal is None else v_goal
         e1, e2 = normal_plane(goal.v_tool)
-        return np.r_[payload, functional, qg, vg, goal.contact_point, goal.v_tool, e1, e2, np.cos(goal.d_tool),
-                     np.sin(goal.d_tool), centre, radius, ws.table_height, box]
+        scale, exponent = goal.speed_law
+        return np.r_[payload, functional, qg, vg, goal.contact_point, goal.direction, e1, e2, scale, exponent,
+                     np.cos(goal.d_tool), np.sin(goal.d_tool), centre, radius, ws.table_height, box]
 
     def _azimuth(self, x0, functional, goal) -> tuple[float, tuple]:
         """``φ`` of the guess's final functional normal and the bounds of ``φ`` (fixed unless the

@@ -77,6 +77,15 @@ class Planner:
                                         goal_mode=goal_mode, **self.ocp_options)
         return self._ocps[goal_mode]
 
+    def strike(self, vkc, goal, q, qdot) -> dict:
+        """What a strike at the final state ``(q, q̇)`` delivers: the chain's effective mass along
+        the goal direction (kg, tool included), the functional point's speed along it (m/s) and
+        the goal's quantity (its unit, `toolphys.goal.GoalSpec.delivered`)."""
+        functional = functional_values(vkc)
+        mass = self.ik.effective_mass(q, functional, vkc.payload_values(), goal.direction)
+        speed = float(goal.direction @ (np.array(self.chain.functional_jacobian(q, functional)) @ qdot))
+        return {"effective_mass": mass, "strike_speed": speed, "delivered": goal.delivered(mass, speed)}
+
     def _strategy(self, tool, names, roll, goal_mode, goal, status, result: OCPResult | None, vkc, meta):
         if result is None:
             trajectory = {"t": np.zeros(0), "q": np.zeros((0, self.chain.nv)), "qdot": np.zeros((0, self.chain.nv)),
@@ -85,7 +94,8 @@ class Planner:
         else:
             trajectory = {"t": result.t, "q": result.q, "qdot": result.qdot, "u": result.u}
             cost = {"C_u": result.C_u, "C_qdot": result.C_qdot, "T": result.T, "total": result.total}
-            meta = {**meta, "iterations": result.iterations, "solve_time": result.solve_time}
+            meta = {**meta, "iterations": result.iterations, "solve_time": result.solve_time,
+                    **self.strike(vkc, goal, result.q[-1], result.qdot[-1])}
         return Strategy(
             robot=self.robot.name, tool=tool.name, affordance=str(names[0]), functional=str(names[1]),
             grasp_roll=float(roll), goal_mode=goal_mode, trajectory=trajectory, cost=cost, status=status,
@@ -110,7 +120,7 @@ class Planner:
             return self._strategy(tool, names, grasp_roll, goal_mode, goal, f"invalid: {exc}", None, None, {})
         names = (vkc.affordance.name, vkc.functional.name)
         payload, fvals, box = vkc.payload_values(), functional_values(vkc), vkc.box_values()
-        ik = self.ik.solve(fvals, box, goal, n_seeds=self.ik_seeds, seed=seed)
+        ik = self.ik.solve(fvals, box, goal, n_seeds=self.ik_seeds, seed=seed, payload=payload)
         if not ik.success and (goal_mode == "two_step" or ik.message.startswith("unreachable")):
             return self._strategy(tool, names, grasp_roll, goal_mode, goal, ik.message, None, vkc, {})
         two_step = None

@@ -74,9 +74,13 @@ class ArmDrive:
     controller : `toolphys.sim.tracking_controller.TrackingController`.
     task_origin : (3,) world position of the task frame's origin (m).
     substeps : arm substeps per FEM step.  slip_force : grasp force limit (N).
+    chain_effective_mass : ``f(q, d) → kg``, the effective mass of the arm-and-tool chain at the
+        tool's functional point along the world direction ``d`` at the arm's joints ``q``
+        (`toolphys.plan.effective_mass` of the VKC); None: the drive reports none.
     """
 
-    def __init__(self, arm, controller, task_origin, *, substeps: int = 10, slip_force: float = np.inf):
+    def __init__(self, arm, controller, task_origin, *, substeps: int = 10, slip_force: float = np.inf,
+                 chain_effective_mass=None):
         if int(substeps) < 1:
             raise SimulationError(f"arm drive: substeps must be ≥ 1, got {substeps}")
         self.arm = arm
@@ -85,7 +89,16 @@ class ArmDrive:
         self.substeps = int(substeps)
         self.slip_force = float(slip_force)
         self.joint_names = [str(n) for n in arm.model.names[1:]]
+        self.chain_effective_mass = chain_effective_mass
         self._received = None
+
+    @property
+    def strike_mass(self):
+        """``f(sim, d) → kg`` for `toolphys.sim.property_observer.PropertyObserver`: the chain's
+        effective mass at the arm's present joints (task-frame axes are the world's), or None."""
+        if self.chain_effective_mass is None:
+            return None
+        return lambda sim, direction: self.chain_effective_mass(self.arm.q, direction)
 
     def anchor_q(self) -> np.ndarray:
         """The anchor's pose as affine DOF in the task frame (12,)."""

@@ -87,6 +87,15 @@ REGISTRY: tuple[Variable, ...] = tuple(
         Variable("action.orientation.blade", "rad",
                  "angle between the blade plane and the cut plane (the plane ⟂ the carrot axis)",
                  "at_contact", blade_only=True),
+        Variable("action.effective_mass", "kg",
+                 "effective mass behind the functional-part centre along its velocity (tool and hand, or the robot's chain)",
+                 "at_contact"),
+        Variable("action.momentum", "N s", "momentum delivered: effective mass × functional-part speed", "at_contact"),
+        Variable("action.kinetic_energy", "J", "kinetic energy delivered: ½ effective mass × functional-part speed²",
+                 "at_contact"),
+        Variable("action.part_area", "m^2", "area of the striking part's surface patch", "at_contact"),
+        Variable("action.edge_radius", "m", "radius of the blade's edge (half its thickness across the blade plane)",
+                 "at_contact", blade_only=True),
     ]
     # --- Simulation: what only the simulator knows ------------------------------------------------
     + [
@@ -98,6 +107,7 @@ REGISTRY: tuple[Variable, ...] = tuple(
     + _vector("simulation.contact_force", "N", "contact force of the tool on the target", "peak")
     + [
         Variable("simulation.contact_area", "m^2", "target surface area in active contact", "peak"),
+        Variable("simulation.contact_pressure", "Pa", "mean contact pressure: |contact force| / contact area", "peak"),
         Variable("simulation.contact_pairs", "1", "active contact pairs on the target", "peak"),
         Variable("simulation.impulse", "N s", "accumulated contact impulse on the target |∫F dt|", "final"),
         Variable("simulation.stress", "Pa", "maximum von Mises stress over the target's tets", "peak"),

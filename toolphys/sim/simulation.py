@@ -60,7 +60,7 @@ from toolphys.sim.effect import Effect, effect_rule
 from toolphys.sim.fracture_observer import FractureObserver
 from toolphys.sim.newton import SPDSolver, minimize
 from toolphys.sim.normal_collisions import BarrierContact
-from toolphys.sim.property_observer import PropertyObserver
+from toolphys.sim.property_observer import HeldStrikeMass, PropertyObserver, edge_radius
 from toolphys.sim.scene import Scene, TargetBody, build_scene
 from toolphys.sim.settings import SimSettings
 from toolphys.sim.trace import Trace
@@ -597,13 +597,22 @@ class Simulation:
 
 def default_observers(scene: Scene, tool, demo, *, properties: bool = True) -> list:
     """The observers `simulate` runs: the registry's `PropertyObserver` (following the
-    demonstration's functional part, else the part a person strikes with) and, when the scene's
+    demonstration's functional part, else the part a person strikes with; the mass behind it the
+    arm's when the scene has one, else the tool's and the hand's at the demonstration's affordance
+    part or the person's grasp) and, when the scene's
     settings say so, the `FractureObserver` after it."""
     observers = []
     if properties:
         part = tool.part(demo.functional_part or tool.human_strike or tool.parts[0].name)
+        if scene.arm is not None:
+            strike_mass = scene.arm.strike_mass
+        else:
+            grip = tool.part(demo.affordance_part or tool.human_grasp or tool.parts[0].name)
+            strike_mass = HeldStrikeMass(tool, grip.center, part.center)
         observers.append(PropertyObserver(part.center, part.normal, scene.target.rest.mean(axis=0),
-                                          blade_normal=tool.blade_normal if tool.blade else None))
+                                          blade_normal=tool.blade_normal if tool.blade else None,
+                                          strike_mass=strike_mass, part_area=part.area,
+                                          edge_radius=edge_radius(tool, part) if tool.blade and part.name == "edge" else None))
     if scene.settings.fracture:
         observers.append(FractureObserver(scene.settings.fracture_separation, scene.settings.fracture_opening))
     return observers
