@@ -84,3 +84,46 @@ def test_without_an_action_level_the_velocity_is_the_mean_of_the_canonical_colum
     v = sampler.sample(4.0)[0].v_tool
     expected = [data[c].mean() for c in ("action.velocity.x", "action.velocity.y", "action.velocity.z")]
     np.testing.assert_allclose(v, expected)
+
+
+@pytest.fixture(scope="module")
+def energy_sampler():
+    """Strikes by tools of different effective masses: the force (and the effect) follows the
+    kinetic energy, not the speed."""
+    rng = np.random.default_rng(5)
+    mass, speed = rng.uniform(0.3, 3.0, 400), rng.uniform(0.5, 4.0, 400)
+    energy = 0.5 * mass * speed**2
+    force = 300.0 * np.sqrt(energy) * (1 + 0.01 * rng.standard_normal(400))
+    frame = pl.DataFrame({"action.effective_mass": mass, "action.velocity.z": -speed, "action.kinetic_energy": energy,
+                          "simulation.contact_force": force, "effect.pieces": force / 100.0})
+    prg = PRG("effect.pieces", edges=[Edge("simulation.contact_force", "effect.pieces", 1, 1),
+                                      Edge("action.kinetic_energy", "simulation.contact_force", 1, 1)])
+    return GoalSampler(frame, prg, seed=0), frame
+
+
+def test_a_prg_that_reaches_the_energy_gives_a_goal_on_the_energy(energy_sampler):
+    from toolphys.learn.goal_explore import mean_goal
+
+    sampler, frame = energy_sampler
+    assert sampler.reachable_quantities == ["action.kinetic_energy"]
+    goals = sampler.sample(6.0, n=200, seed=1)
+    values = np.array([g.value for g in goals])
+    assert all(g.quantity == "action.kinetic_energy" and g.unit == "J" for g in goals)
+    np.testing.assert_allclose(values, [abs(g.meta["sampled"]["action.kinetic_energy"]) for g in goals])
+    assert goals[0].tolerance == pytest.approx(values.std() / values.mean())
+    # effect 6 ⇔ force 600 N ⇔ E = (600/300)² = 4 J
+    assert values.mean() == pytest.approx(4.0, rel=0.1)
+    assert goals[0].direction.tolist() == [0.0, 0.0, -1.0]  # the velocity is not learned: the data's mean, down
+    goal = mean_goal(goals, 6.0)
+    assert (goal.quantity, goal.value) == ("action.kinetic_energy", pytest.approx(values.mean()))
+    assert goal.tolerance == pytest.approx(values.std() / values.mean())
+
+
+def test_a_goal_quantity_the_prg_does_not_reach_is_refused_with_what_it_reaches(energy_sampler):
+    sampler, _ = energy_sampler
+    with pytest.raises(LearnError, match=r"does not reach action.momentum.*\['action.kinetic_energy'\]"):
+        sampler.sample(6.0, quantity="action.momentum")
+    with pytest.raises(LearnError, match="expressible quantities: action.velocity, action.momentum, action.kinetic_energy"):
+        sampler.sample(6.0, quantity="simulation.stress")
+    velocity = sampler.sample(6.0, n=3, seed=0, quantity="action.velocity")
+    assert all(g.quantity == "action.velocity" and g.value == pytest.approx(g.speed) for g in velocity)

@@ -108,8 +108,8 @@ def learn_goal(frame, *, contact_point, samples: int, seed: int, max_time: float
     import polars as pl
 
     from toolphys.errors import LearnError
-    from toolphys.goal import GoalSpec
     from toolphys.learn import GoalSampler, OperonEngine, idsr
+    from toolphys.learn.goal_explore import mean_goal
 
     ok = frame.filter(pl.col("status") == "ok")
     cracked = ok.filter(pl.col("effect") == "cracked")
@@ -120,12 +120,9 @@ def learn_goal(frame, *, contact_point, samples: int, seed: int, max_time: float
     desired = float(np.median(cracked[effect].to_numpy()))
     sampler = GoalSampler(ok, prg, seed=seed)
     goals = sampler.sample(desired, n=samples, seed=seed, contact_point=contact_point)
-    v = np.array([g.v_tool for g in goals])
-    d = np.array([g.d_tool for g in goals])
-    goal = GoalSpec(contact_point, v.mean(axis=0), float(d.mean()),
-                    meta={"effect": {effect: desired}, "samples": len(goals), "source": "learned",
-                          "v_tool": "sampled along the PRG" if sampler.action else
-                          "the data mean: the PRG does not reach the Action level"})
+    goal = mean_goal(goals, desired, target=effect, contact_point=contact_point,
+                     meta={"source": "learned", "v_tool": "sampled along the PRG" if sampler.action else
+                           "the data mean: the PRG does not reach the Action level"})
     return goal, prg, desired
 
 
@@ -180,8 +177,8 @@ def run_pipeline(out, settings: PipelineSettings | None = None, *, executor: str
         for law in prg.expressions.values():
             log(f"        {law}")
         log(f"      goal for {settings.effect} = {effect:.4g} (the cracked trials' median; v_tool "
-            f"{goal.meta['v_tool']}): v_tool {[round(float(x), 3) for x in goal.v_tool]} m/s, "
-            f"d_tool {goal.d_tool:.3f} rad")
+            f"{goal.meta['v_tool']}): {goal.quantity} {goal.value:.4g} {goal.unit} (± {100 * goal.tolerance:.0f} %), "
+            f"direction {[round(float(x), 3) for x in goal.direction]}, d_tool {goal.d_tool:.3f} rad")
     except ToolphysError as exc:
         goal = default
         goal_source = f"default strike goal ({goal.speed:g} m/s down): learning failed: {exc}"

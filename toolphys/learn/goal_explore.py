@@ -12,8 +12,9 @@ With the effect ``E``, the PRG's Simulation variables ``S`` and Action variables
   Simulation state (the sampled goals also carry the spread of ``S``).
 
 The exported goal is the mean of the sampled goals: ``v_tool = mean(v_tool_i)`` (m/s),
-``d_tool = mean(d_tool_i)`` (rad), with their standard deviations in ``meta``, as the learn job
-writes it.
+``d_tool = mean(d_tool_i)`` (rad), with their standard deviations in ``meta``, and on the
+quantity they share (`toolphys.goal`) ``value = mean(value_i)`` with ``tolerance = std / mean``
+of the values, as the learn job and the pipeline write it.
 """
 
 from __future__ import annotations
@@ -93,17 +94,27 @@ def goal_table(goals: Sequence[GoalSpec]) -> pl.DataFrame:
     )
 
 
-def mean_goal(goals: Sequence[GoalSpec], effect: float, *, target: str = "effect.pieces", contact_point=(0.0, 0.0, 0.0)) -> GoalSpec:
-    """The goal to export: the mean of ``goals`` (module doc), for the desired ``effect``."""
+def mean_goal(goals: Sequence[GoalSpec], effect: float, *, target: str = "effect.pieces", contact_point=(0.0, 0.0, 0.0),
+              meta: dict | None = None) -> GoalSpec:
+    """The goal to export: the mean of ``goals`` (module doc), for the desired ``effect``;
+    ``meta`` adds to what it records (effect, samples, spreads)."""
     if not goals:
         raise LearnError("no sampled goals to average; sample at least one")
+    quantities = {g.quantity for g in goals}
+    if len(quantities) != 1:
+        raise LearnError(f"goals on different quantities cannot be averaged: {sorted(quantities)}")
     v = np.array([g.v_tool for g in goals], dtype=float)
     d = np.array([g.d_tool for g in goals], dtype=float)
+    values = np.array([g.value for g in goals], dtype=float)
     return GoalSpec(
         contact_point=contact_point,
         v_tool=v.mean(axis=0),
         d_tool=float(d.mean()),
-        meta={"effect": {target: float(effect)}, "samples": len(goals), "v_tool_std": v.std(axis=0).tolist(), "d_tool_std": float(d.std())},
+        meta={"effect": {target: float(effect)}, "samples": len(goals), "v_tool_std": v.std(axis=0).tolist(),
+              "d_tool_std": float(d.std()), **(meta or {})},
+        quantity=quantities.pop(),
+        value=float(values.mean()),
+        tolerance=float(values.std() / values.mean()),
     )
 
 

@@ -14,6 +14,13 @@ name, any ``:feature`` suffix ignored):
   speed, downwards) is used.
 * ``d_tool``: the learned ``action.orientation`` (rad), clipped to ``[0, π]``; 0 when not learned.
 * ``contact_point``: given by the caller.
+* the quantity delivered (`toolphys.goal`): what the PRG's Action level reaches, among the
+  quantities the planner can express, in the order ``action.kinetic_energy``,
+  ``action.momentum``, ``action.velocity`` (``quantity=`` asks for one); the goal's ``value`` is
+  the draw's (its magnitude) and ``v_tool`` then gives the direction. Its ``tolerance`` is the
+  relative spread ``std / |mean|`` of the quantity over the ``n`` draws of one call (0 for a
+  single draw): the conditional spread of the mixture given the desired effect. When the PRG
+  reaches none of them, the goal is on the velocity as above.
 """
 
 from __future__ import annotations
@@ -24,7 +31,7 @@ import numpy as np
 import polars as pl
 
 from toolphys.errors import LearnError
-from toolphys.goal import GoalSpec
+from toolphys.goal import GOAL_QUANTITIES, GoalSpec
 from toolphys.learn.gmm import GaussianMixture, fit_mixture
 from toolphys.learn.hierarchy import is_variable_name, split_name
 from toolphys.learn.prg import PRG
@@ -35,6 +42,8 @@ __all__ = ["GoalSampler"]
 _SPEED = "action.velocity"
 _COMPONENTS = ("action.velocity.x", "action.velocity.y", "action.velocity.z")
 _ORIENTATION = "action.orientation"
+#: the quantities a learned goal is put on, first reached first
+_QUANTITY_ORDER = ("action.kinetic_energy", "action.momentum", "action.velocity")
 
 
 def _by_base(names: Sequence[str]) -> dict[str, str]:
@@ -110,19 +119,54 @@ class GoalSampler:
             return np.array([0.0, 0.0, -abs(float(self._frame[data[_SPEED]].mean()))])
         raise LearnError("no velocity variable (action.velocity[.x|y|z]) in the PRG or the dataset; a goal needs v_tool")
 
-    def sample(self, effect: float, n: int = 1, seed: int = 0, contact_point=(0.0, 0.0, 0.0)) -> list[GoalSpec]:
-        """``n`` goals for the desired ``effect`` (module doc), reproducible by ``seed``."""
+    @property
+    def reachable_quantities(self) -> list[str]:
+        """The goal quantities (`toolphys.goal.GOAL_QUANTITIES`) the PRG's Action level reaches."""
+        learned = _by_base(self.action)
+        return [q for q in _QUANTITY_ORDER if q in learned]
+
+    def goal_quantity(self, quantity: str | None = None) -> str:
+        """The quantity goals are put on: ``quantity`` when the PRG reaches it, else the first
+        reached (module doc), else ``action.velocity``.
+
+        Raises `LearnError` for a quantity the planner cannot express or the PRG does not reach,
+        listing the ones it does."""
+        reached = self.reachable_quantities
+        if quantity is None:
+            return reached[0] if reached else "action.velocity"
+        if quantity not in GOAL_QUANTITIES:
+            raise LearnError(f"the planner cannot express a goal on {quantity!r}; expressible quantities: "
+                             f"{', '.join(GOAL_QUANTITIES)}")
+        if quantity not in reached and quantity != "action.velocity":
+            raise LearnError(f"the PRG of '{self.effect}' does not reach {quantity}; its Action level reaches "
+                             f"{list(self.action) or 'nothing'}, expressible among them: {reached or ['action.velocity']}")
+        return quantity
+
+    def sample(self, effect: float, n: int = 1, seed: int = 0, contact_point=(0.0, 0.0, 0.0),
+               quantity: str | None = None) -> list[GoalSpec]:
+        """``n`` goals for the desired ``effect`` (module doc), reproducible by ``seed``, on
+        ``quantity`` (default: the first the PRG reaches, `goal_quantity`)."""
+        quantity = self.goal_quantity(quantity)
         draws = self.sample_variables(effect, n, seed)
         learned = _by_base(self.action)
+        velocities = [self._velocity(draw) for draw in draws.iter_rows(named=True)]
+        if quantity in learned:
+            values = np.abs(draws[learned[quantity]].to_numpy())
+        else:
+            values = np.linalg.norm(velocities, axis=1)
+        tolerance = float(np.std(values) / abs(np.mean(values))) if len(values) > 1 else 0.0
         goals = []
-        for draw in draws.iter_rows(named=True):
+        for draw, v_tool, value in zip(draws.iter_rows(named=True), velocities, values, strict=True):
             d_tool = float(np.clip(draw[learned[_ORIENTATION]], 0.0, np.pi)) if _ORIENTATION in learned else 0.0
             goals.append(
                 GoalSpec(
                     contact_point=contact_point,
-                    v_tool=self._velocity(draw),
+                    v_tool=v_tool,
                     d_tool=d_tool,
                     meta={"effect": {self.effect: float(effect)}, "sampled": {k: float(v) for k, v in draw.items()}},
+                    quantity=quantity,
+                    value=float(value),
+                    tolerance=tolerance,
                 )
             )
         return goals

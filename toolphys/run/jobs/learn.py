@@ -72,8 +72,8 @@ def _units(frame, args):
 def run(args) -> int:
     import numpy as np
 
-    from toolphys.goal import GoalSpec
     from toolphys.learn import GoalSampler, OperonEngine, draw_prg, idsr
+    from toolphys.learn.goal_explore import mean_goal
 
     frame, source = _load(args)
     out = args.out or Path("runs") / f"learn-{time.strftime('%Y%m%d-%H%M%S')}"
@@ -95,16 +95,10 @@ def run(args) -> int:
     draw_prg(prg, out / "prg.png")
     effect = float(np.median(frame[args.target].to_numpy())) if args.effect is None else args.effect
     goals = GoalSampler(frame, prg, seed=args.seed).sample(effect, n=args.samples, seed=args.seed, contact_point=args.contact_point)
-    v = np.array([g.v_tool for g in goals])
-    d = np.array([g.d_tool for g in goals])
-    goal = GoalSpec(
-        contact_point=args.contact_point,
-        v_tool=v.mean(axis=0),
-        d_tool=float(d.mean()),
-        meta={"effect": {args.target: effect}, "samples": len(goals), "v_tool_std": v.std(axis=0).tolist(), "d_tool_std": float(d.std())},
-    )
+    goal = mean_goal(goals, effect, target=args.target, contact_point=args.contact_point)
     goal.save(out / "goal.json")
     (out / "goals.json").write_text(json.dumps([g.to_dict() for g in goals], indent=2))
-    print(f"  goal for {args.target} = {effect:g}: v_tool {np.round(goal.v_tool, 3).tolist()} m/s, d_tool {goal.d_tool:.3f} rad")
+    print(f"  goal for {args.target} = {effect:g}: {goal.quantity} {goal.value:.4g} {goal.unit} (± {100 * goal.tolerance:.0f} %), "
+          f"direction {np.round(goal.direction, 3).tolist()}, d_tool {goal.d_tool:.3f} rad")
     print(f"wrote {out / 'prg.json'}, {out / 'prg.png'}, {out / 'goal.json'}, {out / 'goals.json'}")
     return 0
