@@ -39,7 +39,7 @@ def stand_ins(monkeypatch):
 
 
 def test_a_resumed_reproduction_loads_what_is_done_and_adds_up_table_one(tmp_path, stand_ins):
-    size = ExperimentSize(robots=("ur5",), tools=("hammer",))
+    size = ExperimentSize(robots=("ur5",), tools=("hammer",), goal="default")
     with pytest.raises(KeyboardInterrupt):
         reproduce(tmp_path, size, executor="serial", log=lambda *_: None)
     assert stored_timings(tmp_path) == {"human_strategies": 10.0, "mimic_vs_best": 20.0, "unconventional_tools": 30.0,

@@ -34,7 +34,8 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-__all__ = ["PipelineSettings", "PipelineResult", "run_pipeline", "learn_goal", "task_with_target"]
+__all__ = ["PipelineSettings", "PipelineResult", "run_pipeline", "learn_goal", "task_with_target",
+           "simulate_demonstrations"]
 
 
 @dataclass(frozen=True)
@@ -97,6 +98,25 @@ def task_with_target(task: str, target: str, out: Path) -> Path:
     return path.resolve()
 
 
+def simulate_demonstrations(out: Path, *, target: str, steps: int, demos: int, seed: int, executor: str = "local",
+                            workers=None, address=None, progress: bool = True):
+    """Step 1: the first ``demos`` shipped walnut demonstrations simulated on the ``target`` mesh
+    for ``steps`` steps into ``out/dataset`` (resumable, `toolphys.batch.run_batch`).
+
+    Returns ``(frame, batch, dataset file, number of specs)``.
+    """
+    from toolphys.batch import run_batch
+    from toolphys.evaluate.dataset import dataset_specs, dataset_trial, load_dataset, write_dataset
+
+    task_path = task_with_target("walnut", target, out)
+    specs = dataset_specs(task_path, seed=seed, steps=steps)[:demos]
+    data_dir = Path(out) / "dataset"
+    batch = run_batch(dataset_trial(data_dir), specs, data_dir, executor=executor, workers=workers, address=address,
+                      progress=progress, description="simulate demonstrations")
+    written = write_dataset(data_dir)
+    return load_dataset(data_dir, lazy=False), batch, written, len(specs)
+
+
 def learn_goal(frame, *, contact_point, samples: int, seed: int, max_time: float,
                effect: str = "effect.broken_fraction"):
     """IDSR on the dataset and the goal of a cracked walnut (module docstring, step 2).
@@ -116,7 +136,8 @@ def learn_goal(frame, *, contact_point, samples: int, seed: int, max_time: float
     if not cracked.height:
         raise LearnError(f"none of the {ok.height} simulated trials cracked the walnut; there is no effect to aim for")
     engine = OperonEngine(population_size=200, generations=100, max_evaluations=20_000, restarts=1)
-    prg = idsr(ok, effect, seed=seed, max_time=max_time, engine=engine, exclude=("simulation.broken_faces",))
+    prg = idsr(ok, effect, seed=seed, max_time=max_time, engine=engine, exclude=("simulation.broken_faces",),
+               drop_constant=True)
     desired = float(np.median(cracked[effect].to_numpy()))
     sampler = GoalSampler(ok, prg, seed=seed)
     goals = sampler.sample(desired, n=samples, seed=seed, contact_point=contact_point)
@@ -133,9 +154,7 @@ def run_pipeline(out, settings: PipelineSettings | None = None, *, executor: str
     recordings : folder of the rerun recordings (default ``recordings/<out name>/``).
     """
     from toolphys.assets import load_robot, load_target, load_tool
-    from toolphys.batch import run_batch
     from toolphys.errors import ToolphysError
-    from toolphys.evaluate.dataset import dataset_specs, dataset_trial, load_dataset, write_dataset
     from toolphys.evaluate.execution import execute
     from toolphys.evaluate.experiments.settings import candidate_parts, strike_goal
     from toolphys.plan import build_vkc, search
@@ -151,14 +170,12 @@ def run_pipeline(out, settings: PipelineSettings | None = None, *, executor: str
 
     # 1. simulate demonstrations
     task_path = task_with_target("walnut", settings.target, out)
-    specs = dataset_specs(task_path, seed=settings.seed, steps=settings.steps)[: settings.demos]
-    data_dir = out / "dataset"
-    batch = run_batch(dataset_trial(data_dir), specs, data_dir, executor=executor, workers=workers, address=address,
-                      progress=progress, description="simulate demonstrations")
-    files["dataset"] = str(write_dataset(data_dir))
-    frame = load_dataset(data_dir, lazy=False)
+    frame, batch, written, n_specs = simulate_demonstrations(
+        out, target=settings.target, steps=settings.steps, demos=settings.demos, seed=settings.seed, executor=executor,
+        workers=workers, address=address, progress=progress)
+    files["dataset"] = str(written)
     timings["simulate"] = time.perf_counter() - start
-    log(f"[1/4] simulated {batch.ok} of {len(specs)} demonstrations ({len(batch.failures)} failed) "
+    log(f"[1/4] simulated {batch.ok} of {n_specs} demonstrations ({len(batch.failures)} failed) "
         f"on {settings.target}, {settings.steps} steps: {files['dataset']}")
 
     # 2. learn the PRG and the goal
@@ -223,7 +240,7 @@ def run_pipeline(out, settings: PipelineSettings | None = None, *, executor: str
 
     summary = {
         "settings": {k: (list(v) if isinstance(v, tuple) else v) for k, v in vars(settings).items()},
-        "trials": {"simulated": batch.ok, "failed": len(batch.failures), "total": len(specs),
+        "trials": {"simulated": batch.ok, "failed": len(batch.failures), "total": n_specs,
                    "skipped": batch.skipped},
         "goal": goal.to_dict(), "goal_source": goal_source, "learned": learned,
         "plans": {"searched": len(found.strategies), "valid": valid, "best": best.row()},

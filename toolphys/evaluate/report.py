@@ -193,7 +193,7 @@ def _timings(timings: dict) -> str:
 
 
 def render_report(results: dict, *, figures: dict | None = None, duration: float | None = None,
-                  timings: dict | None = None, size=None, notes: dict | None = None,
+                  timings: dict | None = None, size=None, notes: dict | None = None, goal: str | None = None,
                   title: str = "toolphys reproduction report") -> str:
     """The report's markdown.
 
@@ -205,7 +205,9 @@ def render_report(results: dict, *, figures: dict | None = None, duration: float
     timings : ``{section key: s}`` each experiment took to compute, summed over the invocations
         of a resumed run (`toolphys.evaluate.experiments.reproduce.record_timing`).
     size : the `ExperimentSize`.
-    notes : ``{section key: text}`` (e.g. why a section did not run, which goal was used).
+    notes : ``{section key: text}`` (e.g. why a section did not run).
+    goal : the paragraph saying which goal the walnut experiments planned for
+        (`toolphys.evaluate.experiments.walnut_goal.WalnutGoal.describe`).
     """
     from toolphys.evaluate.experiments.success_rates import PAPER
 
@@ -218,6 +220,8 @@ def render_report(results: dict, *, figures: dict | None = None, duration: float
     if size is not None:
         lines.append("Sizes: " + ", ".join(f"{k} = {v}" for k, v in size.to_dict().items()) + ".")
     lines.append("")
+    if goal:
+        lines += [goal, ""]
     for key, heading in SECTIONS:
         lines += [f"## {heading}", ""]
         if key in notes:

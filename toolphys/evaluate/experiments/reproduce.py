@@ -87,14 +87,37 @@ def _check_size(out: Path, size: ExperimentSize) -> None:
         path.write_text(json.dumps(size.to_dict(), indent=2))
 
 
+def _walnut_goal(out: Path, size: ExperimentSize, seed: int, batches: dict, progress: bool, log):
+    """The walnut experiments' goal, learned once per folder (cached as ``walnut_goal.pkl``)."""
+    from toolphys.batch import write_atomic
+    from toolphys.evaluate.experiments.walnut_goal import walnut_goal
+
+    if size.goal == "default":
+        return walnut_goal(out, size)
+    cache = out / "walnut_goal.pkl"
+    if cache.is_file():
+        learned = pickle.loads(cache.read_bytes())
+        log(f"[0/5] walnut goal: loaded from {cache}")
+        return learned
+    t = time.perf_counter()
+    learned = walnut_goal(out / "walnut_goal", size, seed=seed, progress=progress, **batches)
+    record_timing(out, "walnut_goal", time.perf_counter() - t, accumulate=False)
+    write_atomic(cache, pickle.dumps(learned))
+    log(f"[0/5] walnut goal: {learned.describe()}")
+    return learned
+
+
 def reproduce(out, size: ExperimentSize | None = None, *, executor: str = "local", workers: int | None = None,
               address: str | None = None, seed: int = 0, goals: dict | None = None, progress: bool = True,
               log=print) -> Reproduction:
     """Run (or resume) the five experiments into ``out`` and write ``out/report.md``.
 
-    goals : ``{robot: GoalSpec}`` for the walnut experiments (default the strike goal,
-    `toolphys.evaluate.experiments.settings.strike_goal`).
+    goals : ``{robot: GoalSpec}`` for the walnut experiments; default: the goal ``size.goal`` says
+    (`toolphys.evaluate.experiments.walnut_goal`: the walnut PRG's, learned first into
+    ``out/walnut_goal/`` and cached as ``out/walnut_goal.pkl``, or the fixed strike goal), at
+    each robot's contact point, the person of Fig. 4 included.
     """
+    from toolphys.assets import load_robot, load_target
     from toolphys.batch import write_atomic
     from toolphys.evaluate import experiments as ex
     from toolphys.evaluate.report import write_report
@@ -108,11 +131,16 @@ def reproduce(out, size: ExperimentSize | None = None, *, executor: str = "local
             "unconventional_tools": ex.draw_unconventional_tools, "carrot_cutting": ex.draw_carrot_cutting,
             "success_rates": ex.draw_success_rates}
     batches = {"executor": executor, "workers": workers, "address": address}
+    learned = _walnut_goal(out, size, seed, batches, progress, log)
+    walnut = load_target("walnut")
+    if goals is None:
+        goals = {name: learned.goal_for(load_robot(name), walnut) for name in size.robots}
 
     def run(key):
         where = {"out": out / key, **batches}
         if key == "human_strategies":
-            return ex.human_strategies(size=size, seed=seed, progress=progress, **where)
+            return ex.human_strategies(size=size, seed=seed, progress=progress,
+                                       goal=learned.goal_for(load_robot("human_arm"), walnut), **where)
         if key == "mimic_vs_best":
             return ex.mimic_vs_best(goals=goals, size=size, seed=seed, progress=progress, **where)
         if key == "unconventional_tools":
@@ -147,6 +175,7 @@ def reproduce(out, size: ExperimentSize | None = None, *, executor: str = "local
     duration = time.perf_counter() - start
     timings = stored_timings(out)
     report = write_report(out, results, figures=figures, duration=duration, timings=timings, size=size,
+                          goal=learned.describe(),
                           notes={"success_rates": "Table I's trials resume one by one from "
                                                   f"{out / 'success_rates' / 'trials'}."})
     return Reproduction(results=results, figures=figures, report=report, duration=duration, resumed=tuple(resumed),

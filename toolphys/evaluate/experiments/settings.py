@@ -18,11 +18,14 @@ import numpy as np
 
 from toolphys.errors import ConfigError
 
-__all__ = ["ExperimentSize", "strike_goal", "candidate_parts", "target_top", "batch_subfolder", "DEFAULT_STRIKE_SPEED"]
+__all__ = ["ExperimentSize", "strike_goal", "candidate_parts", "target_top", "batch_subfolder", "DEFAULT_STRIKE_SPEED",
+           "GOAL_SOURCES"]
 
 #: m/s: the middle of the shipped walnut demonstrations' "cracked" band (1.5–3.5 m/s), used
 #: when no learned goal is given
 DEFAULT_STRIKE_SPEED = 2.5
+#: where the walnut experiments' goal comes from (`ExperimentSize.goal`)
+GOAL_SOURCES = ("learned", "default")
 
 
 @dataclass(frozen=True)
@@ -38,7 +41,10 @@ class ExperimentSize:
     the ``robust_top`` cheapest of our strategies ``robust`` times each and keeps the most
     successful (`toolphys.evaluate.robust_ranking`).
     tools : the objects of Fig. 7.  robots : the robots of Fig. 6a, 7 and Table I.  verified :
-    Fig. 4's cheapest strategies executed on the walnut (target, steps as above).  compile :
+    Fig. 4's cheapest strategies executed on the walnut (target, steps as above).  goal :
+    ``"learned"`` (the walnut PRG's goal, `toolphys.evaluate.experiments.walnut_goal`, learned from
+    ``demos`` demonstrations simulated on ``target`` for ``steps`` steps) or ``"default"`` (the
+    fixed strike goal, `strike_goal`: the ablation).  compile :
     solve compiled C (`toolphys.plan.compiled`: about 5x faster per solve after a one-off build
     of tens of seconds per robot, knots and goal mode, cached on disk).
     """
@@ -56,6 +62,8 @@ class ExperimentSize:
                     "spatula", "toy_duck", "wrench")
     robots: tuple = ("baxter_right", "ur5")
     verified: int = 20
+    goal: str = "learned"
+    demos: int = 40
     compile: bool = True
 
     def __post_init__(self):
@@ -66,6 +74,10 @@ class ExperimentSize:
         for name in ("knots", "trials", "steps", "robust", "robust_top"):
             if int(getattr(self, name)) < 1:
                 raise ConfigError(f"ExperimentSize: {name} must be at least 1, got {getattr(self, name)}")
+        if self.goal not in GOAL_SOURCES:
+            raise ConfigError(f"ExperimentSize: goal must be one of {', '.join(GOAL_SOURCES)}, got {self.goal!r}")
+        if int(self.demos) < 1:
+            raise ConfigError(f"ExperimentSize: demos must be at least 1, got {self.demos}")
         if int(self.verified) < 0:
             raise ConfigError(f"ExperimentSize: verified must be at least 0, got {self.verified}")
 
@@ -117,11 +129,18 @@ def target_top(target) -> float:
     return surface_top(np.asarray(target.vertices, float), np.asarray(target.surface), 0.0, 0.0)
 
 
-def strike_goal(robot, target, *, speed: float = DEFAULT_STRIKE_SPEED, d_tool: float = 0.0, v_tool=None, meta=None):
+def strike_goal(robot, target, *, speed: float = DEFAULT_STRIKE_SPEED, d_tool: float = 0.0, v_tool=None, meta=None,
+                learned=None):
     """The goal of striking a target's top centre: contact point ``ᵂT_T (0, 0, z_top)`` (world),
-    ``v_tool`` (default straight down at ``speed`` m/s), ``d_tool`` (rad)."""
+    ``v_tool`` (default straight down at ``speed`` m/s), ``d_tool`` (rad); with ``learned`` (a
+    `GoalSpec` learned in the task frame) that goal's direction, angle, quantity, value and
+    tolerance at this robot's contact point: a learned goal carries across robots."""
+    import dataclasses
+
     from toolphys.goal import GoalSpec
 
     contact = robot.workspace.target_position + np.array([0.0, 0.0, target_top(target)])
+    if learned is not None:
+        return dataclasses.replace(learned, contact_point=contact, meta={**learned.meta, **dict(meta or {})})
     v = np.array([0.0, 0.0, -float(speed)]) if v_tool is None else np.asarray(v_tool, float)
     return GoalSpec(contact, v, d_tool, meta=dict(meta or {}))

@@ -10,6 +10,7 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
+from toolphys.evaluate.experiments.settings import GOAL_SOURCES
 from toolphys.run.options import add_executor_options, add_out_option
 
 SUMMARY = "run the paper's five experiments (Fig. 4, 6a, 7, 8, Table I) into report.md; --quick for minutes"
@@ -20,6 +21,9 @@ def configure(parser):
                         help="fewer parts and trials, short trials on the coarse walnut (minutes, not hours)")
     parser.add_argument("--trials", type=int, default=None, help="Table I trials per robot and planner (override)")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--goal", choices=GOAL_SOURCES, default="learned",
+                        help="plan the walnut experiments for the walnut PRG's learned goal (default) or the fixed "
+                             "2.5 m/s strike goal (the ablation)")
     add_executor_options(parser, "plans and trials")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
     add_out_option(parser, "runs/reproduce-<quick|full>-<time>; rerun into it to resume")
@@ -33,6 +37,7 @@ def run(args) -> int:
     size = ExperimentSize.quick() if args.quick else ExperimentSize.full()
     if args.trials is not None:
         size = dataclasses.replace(size, trials=args.trials)
+    size = dataclasses.replace(size, goal=args.goal)
     out = args.out or Path("runs") / f"reproduce-{'quick' if args.quick else 'full'}-{time.strftime('%Y%m%d-%H%M%S')}"
     result = reproduce(out, size, executor=args.executor, workers=args.workers, address=args.address, seed=args.seed,
                        progress=not args.quiet)

@@ -1,0 +1,69 @@
+"""The walnut experiments' goal (issue 21 §3): learned along the PRG on the quantity it reaches,
+carried to every robot's contact point, or the fixed goal as the ablation."""
+
+import dataclasses
+
+import numpy as np
+import polars as pl
+import pytest
+
+import toolphys.evaluate.pipeline as pipeline
+from toolphys import load_robot, load_target
+from toolphys.evaluate.experiments.settings import ExperimentSize, target_top
+from toolphys.evaluate.experiments.walnut_goal import WalnutGoal, walnut_goal
+from toolphys.goal import GoalSpec
+
+
+def _planted_strikes(n=120, seed=4):
+    """Strikes by tools of different effective masses whose force, and so the share of broken
+    faces, follows the kinetic energy delivered; the status rule of the walnut task labels them."""
+    rng = np.random.default_rng(seed)
+    mass, speed = rng.uniform(0.3, 3.0, n), rng.uniform(0.5, 4.0, n)
+    energy = 0.5 * mass * speed**2
+    force = 300.0 * np.sqrt(energy) * (1 + 0.01 * rng.standard_normal(n))
+    broken = 1e-4 * force
+    effect = np.where(broken < 0.02, "uncracked", np.where(broken < 0.15, "cracked", "smashed"))
+    return pl.DataFrame({"status": ["ok"] * n, "effect": effect, "action.effective_mass": mass,
+                         "action.velocity.z": -speed, "action.kinetic_energy": energy,
+                         "simulation.contact_force": force, "effect.broken_fraction": broken})
+
+
+@pytest.fixture
+def planted(monkeypatch):
+    frame = _planted_strikes()
+    batch = type("Batch", (), {"ok": frame.height})()
+    monkeypatch.setattr(pipeline, "simulate_demonstrations", lambda out, **_: (frame, batch, None, frame.height))
+    return frame
+
+
+def test_the_goal_is_learned_on_the_energy_the_prg_reaches(planted, tmp_path):
+    size = dataclasses.replace(ExperimentSize.quick(), goal="learned")
+    learned = walnut_goal(tmp_path, size, executor="serial", progress=False)
+    assert learned.source == "learned", learned.source
+    goal = learned.goal
+    assert goal.quantity == "action.kinetic_energy" and goal.unit == "J"
+    cracked = planted.filter(pl.col("effect") == "cracked")
+    energy = cracked["action.kinetic_energy"].to_numpy()
+    assert energy.min() <= goal.value <= energy.max()  # a cracking energy
+    assert goal.contact_point.tolist() == [0.0, 0.0, pytest.approx(target_top(load_target(size.target)))]
+    assert "action.kinetic_energy" in learned.describe() and "J" in learned.describe()
+
+
+def test_a_learned_goal_carries_to_each_robots_contact_point():
+    goal = GoalSpec([0.0, 0.0, 0.03], [0.0, 0.0, -1.0], 0.2, quantity="action.momentum", value=2.0, tolerance=0.1)
+    walnut = load_target("walnut")
+    for name in ("ur5", "baxter_right", "human_arm"):
+        robot = load_robot(name)
+        placed = WalnutGoal(goal, "learned", {}, 0.05, 40).goal_for(robot, walnut)
+        np.testing.assert_allclose(placed.contact_point, robot.workspace.target_position + [0, 0, target_top(walnut)])
+        assert (placed.quantity, placed.value, placed.tolerance, placed.d_tool) == ("action.momentum", 2.0, 0.1, 0.2)
+        assert placed.meta["source"] == "learned"
+
+
+def test_the_ablation_plans_for_the_fixed_goal_without_simulating(monkeypatch, tmp_path):
+    monkeypatch.setattr(pipeline, "simulate_demonstrations", lambda *a, **k: pytest.fail("simulated for the ablation"))
+    ablation = walnut_goal(tmp_path, dataclasses.replace(ExperimentSize.quick(), goal="default"))
+    fixed = ablation.goal_for(load_robot("ur5"), load_target("walnut"))
+    assert (fixed.quantity, fixed.value) == ("action.velocity", 2.5)
+    assert fixed.direction.tolist() == [0.0, 0.0, -1.0]
+    assert "fixed strike goal" in ablation.describe()
