@@ -177,6 +177,29 @@ def test_unconventional_tools_rank_every_object_and_reuse_searches(mimic, tmp_pa
     assert _is_png(draw_unconventional_tools(r, tmp_path / "fig7.png"))
 
 
+def test_under_an_energy_goal_each_objects_speed_follows_from_its_effective_mass(tmp_path):
+    """Fig. 7 for a goal on kinetic energy: every object that reaches it strikes at the speed
+    ``√(2E*/m_eff)`` of the mass behind its striking part, and delivers E*; the report says which
+    objects reach it."""
+    from toolphys import load_robot, load_target
+    from toolphys.evaluate.experiments import strike_goal, unconventional_tools
+    from toolphys.evaluate.report import render_report
+    from toolphys.goal import GoalSpec
+
+    ur5 = load_robot("ur5")
+    energy = GoalSpec([0, 0, 0], [0.0, 0.0, -1.0], quantity="action.kinetic_energy", value=2.0)
+    goal = strike_goal(ur5, load_target("walnut"), learned=energy)
+    r = unconventional_tools(goals={"ur5": goal}, size=dataclasses.replace(TINY, tools=("hammer", "rock")))
+    reached = r.table.filter(pl.col("status") == "ok")
+    assert reached.height >= 1
+    for row in reached.iter_rows(named=True):
+        assert row["strike_speed"] == pytest.approx(math.sqrt(2.0 * 2.0 / row["effective_mass"]), rel=1e-4)
+        assert row["delivered"] == pytest.approx(2.0, rel=1e-4)
+    text = render_report({"unconventional_tools": r})
+    assert "Reach action.kinetic_energy = 2 J: " + ", ".join(reached["tool"].to_list()) in text
+    assert _is_png(draw_unconventional_tools(r, tmp_path / "fig7.png"))
+
+
 def test_carrot_cutting_reports_angles_at_contact(tmp_path):
     from toolphys.evaluate.experiments import carrot_cutting
     from toolphys.evaluate.experiments.carrot_cutting import VARIANTS, contact_angles

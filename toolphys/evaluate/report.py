@@ -143,9 +143,19 @@ def _tools(r) -> list[str]:
     out = []
     for robot in r.table["robot"].unique(maintain_order=True):
         cheaper = r.cheaper_than(robot)
+        rows = r.table.filter(r.table["robot"] == robot)
+        reach = rows.filter(rows["status"] == "ok")["tool"].to_list()
+        miss = rows.filter(rows["status"] != "ok")["tool"].to_list()
+        goal = r.goals.get(robot)
+        asked = f"{goal.quantity} = {_cell(goal.value)} {goal.unit}" if goal is not None else "the goal"
         out.append(f"{robot}: ranking {' < '.join(r.ranking(robot))}; cheaper than the hammer: "
-                   f"{', '.join(cheaper) if cheaper else 'none'}.")
-    cols = ["robot", "rank", "tool", "picture", "grasp", "strike", "status", "total", "valid", "searched"]
+                   f"{', '.join(cheaper) if cheaper else 'none'}. Reach {asked}: {', '.join(reach) or 'none'}; "
+                   f"cannot: {', '.join(miss) or 'none'}.")
+    out.append("")
+    out.append("Each object's strike speed follows from the effective mass behind its striking part "
+               "(`effective_mass`, kg, robot and object together; `strike_speed`, m/s).")
+    cols = ["robot", "rank", "tool", "picture", "grasp", "strike", "status", "total", "effective_mass", "strike_speed",
+            "valid", "searched"]
     return [*out, "", markdown_table(_with_parts(r.table), cols)]
 
 

@@ -67,6 +67,9 @@ class Strategy:
             "C_u": float(self.cost.get("C_u", math.nan)), "C_qdot": float(self.cost.get("C_qdot", math.nan)),
             "T": float(self.cost.get("T", math.nan)), "total": float(self.cost.get("total", math.nan)),
             "solve_time": float(self.meta.get("solve_time", math.nan)),
+            "effective_mass": float(self.meta.get("effective_mass", math.nan)),
+            "strike_speed": float(self.meta.get("strike_speed", math.nan)),
+            "delivered": float(self.meta.get("delivered", math.nan)),
         }
 
     def save(self, path) -> Path:

@@ -89,7 +89,7 @@ def unconventional_tools(*, goals: dict | None = None, size: ExperimentSize | No
             valid = sum(s.ok for s in found.strategies)
             rows.append({"robot": robot_name, "tool": tool_name,
                          **{k: best[k] for k in ("affordance", "functional", "grasp_roll", "status", "C_u", "C_qdot",
-                                                 "T", "total")},
+                                                 "T", "total", "effective_mass", "strike_speed", "delivered")},
                          "valid": valid, "searched": len(found.strategies)})
     bar.close()
     table = pl.DataFrame(rows)
@@ -104,17 +104,37 @@ NO_FEASIBLE = "no feasible strategy"
 
 
 def draw_unconventional_tools(result: UnconventionalTools, path, reference: str = "hammer") -> Path:
-    """One horizontal bar chart per robot: best total cost per object, cheapest on top, the
+    """Per robot, a horizontal bar chart: best total cost per object, cheapest on top, the
     reference tool (the hammer) in black; an object none of whose strategies is feasible has
-    no bar but the words `NO_FEASIBLE` in its row (PNG)."""
+    no bar but the words `NO_FEASIBLE` in its row. Below it, each feasible object's strike
+    speed against the effective mass behind its striking part, with the speed the goal asks of
+    a mass (`toolphys.goal.GoalSpec.speed_at`): on a goal on energy or momentum, lighter objects
+    must strike faster (PNG)."""
+    import numpy as np
     import polars as pl
     from matplotlib.figure import Figure
 
     from toolphys.figure_file import save_figure
 
     robots = result.table["robot"].unique(maintain_order=True).to_list()
-    fig = Figure(figsize=(5.5 * len(robots), 4.5), layout="constrained")
-    axes = fig.subplots(1, len(robots), squeeze=False)
+    fig = Figure(figsize=(5.5 * len(robots), 8.5), layout="constrained")
+    axes = fig.subplots(2, len(robots), squeeze=False)
+    for ax, robot in zip(axes[1], robots, strict=True):
+        rows = result.table.filter((pl.col("robot") == robot) & (pl.col("status") == "ok"))
+        mass, speed = rows["effective_mass"].to_numpy(), rows["strike_speed"].to_numpy()
+        ax.scatter(mass, speed, color=["black" if t == reference else "#4c72b0" for t in rows["tool"]], zorder=3)
+        for m, v, t in zip(mass, speed, rows["tool"], strict=True):
+            ax.annotate(t, (m, v), textcoords="offset points", xytext=(4, 3), fontsize=7)
+        goal = result.goals.get(robot)
+        if goal is not None and len(mass):
+            grid = np.geomspace(0.5 * mass.min(), 2.0 * mass.max(), 100)
+            ax.plot(grid, [goal.speed_at(m) for m in grid], color="#DB4437", lw=1.5,
+                    label=f"goal: {goal.quantity} = {goal.value:.3g} {goal.unit}")
+            ax.legend(fontsize=7)
+        ax.set_xscale("log")
+        ax.set_xlabel("effective mass behind the striking part (kg)")
+        ax.set_ylabel("strike speed (m/s)")
+        ax.set_title(f"{robot}: the speed each object needs", fontsize=9)
     for ax, robot in zip(axes[0], robots, strict=True):
         rows = result.table.filter(pl.col("robot") == robot).sort("rank", descending=True)
         totals = [t if s == "ok" else 0.0 for t, s in zip(rows["total"], rows["status"], strict=True)]
