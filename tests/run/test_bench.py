@@ -93,6 +93,9 @@ def test_plan(tmp_path, monkeypatch, capsys):
             valid, total = (int(v) for v in f[f"{key}_valid"].split("/"))
             assert 0 <= valid <= total == 4  # four part pairs, one roll
             assert f[f"{key}_median_solve"] is None or f[f"{key}_median_solve"] <= f[f"{key}_median_strategy"]
+    for mode in ("two_step", "in_ocp"):
+        valid, total = (int(v) for v in f[f"ur5_hammer_inverse_{mode}_energy_valid"].split("/"))
+        assert 0 <= valid <= total == 4
 
 
 def test_an_unknown_target_is_refused(capsys):

@@ -14,6 +14,9 @@ of four robots takes minutes to tens of minutes on a cold cache:
   the valid strategies only (an invalid one mostly measures the IK's restarts before it gives up);
   ``…_build`` — building the problems (compiling them when they are not in the disk cache yet);
   ``…_valid`` — how many strategies were valid.
+* ``ur5_hammer_inverse_<goal_mode>_energy_…`` — the same figures for a goal on kinetic energy
+  (:data:`ENERGY_GOAL`, J, straight down; `toolphys.goal`), whose speed follows from the chain's
+  effective mass: the learned goal's cost against the velocity goal's above.
 * ``ur5_hammer_inverse_two_step_interpreted_median_strategy`` (and ``_cpu``) — the same strategies
   on the interpreted problem, for comparison.
 * ``search_<robot>_seconds`` / ``…_strategies`` / ``…_valid`` — the whole hammer search for
@@ -33,13 +36,19 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["run"]
+__all__ = ["run", "ENERGY_GOAL"]
+
+#: kinetic energy (J) of the energy-goal figures: 2 m/s with 1 kg behind the face
+ENERGY_GOAL = 2.0
 
 
-def _goal(robot):
+def _goal(robot, energy: float | None = None):
     from toolphys.goal import GoalSpec
 
-    return GoalSpec(robot.workspace.target_position + [0.0, 0.0, 0.03], [0.0, 0.0, -2.0], 0.0)
+    contact = robot.workspace.target_position + [0.0, 0.0, 0.03]
+    if energy is not None:
+        return GoalSpec(contact, [0.0, 0.0, -1.0], 0.0, quantity="action.kinetic_energy", value=energy)
+    return GoalSpec(contact, [0.0, 0.0, -2.0], 0.0)
 
 
 def _strategies(planner, tool, goal, combos, rolls, mode) -> dict:
@@ -96,6 +105,9 @@ def run(quick: bool, out: Path) -> dict:
             figures[f"{key}_build"] = round(time.perf_counter() - start, 3)
             for name, value in _strategies(planner, tool, goal, combos, rolls, mode).items():
                 figures[f"{key}_{name}"] = value
+            if transcription == "inverse":
+                for name, value in _strategies(planner, tool, _goal(ur5, ENERGY_GOAL), combos, rolls, mode).items():
+                    figures[f"{key}_energy_{name}"] = value
             start = time.perf_counter()
     if compiled:  # the interpreted problem beside the compiled one (a quick run has only it)
         interpreted = Planner(ur5, knots=knots, transcription="inverse")
