@@ -120,7 +120,9 @@ def _(contact, effect, frame, goal_figure, goal_table, mean_goal, mo, n, pl, sam
             mo.md(
                 f"**Goal for {sampler.effect} = {effect.value:.3g}**: v_tool = ({goal.v_tool[0]:.3f}, {goal.v_tool[1]:.3f}, "
                 f"{goal.v_tool[2]:.3f}) m/s (speed {samples['speed'].mean():.3f} ± {samples['speed'].std():.3f}), "
-                f"d_tool = {goal.d_tool:.3f} rad, mean of {len(goals)} samples"
+                f"d_tool = {goal.d_tool:.3f} rad, mean of {len(goals)} samples; the goal is on {goal.quantity} = "
+                f"{goal.value:.4g} {goal.unit} (± {100 * goal.tolerance:.0f} %, the samples' spread), the quantity "
+                f"the PRG reaches among those the planner can express"
             ),
             mo.ui.table(samples.describe().with_columns(pl.col(pl.Float64).round(4)), selection=None),
         ]

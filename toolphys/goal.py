@@ -57,7 +57,7 @@ class GoalSpec:
     """Contact point (m), tool velocity at contact (m/s), normal–velocity angle (rad), and the
     quantity delivered at contact with its value and relative tolerance (module docstring).
 
-    ``value`` defaults to ``|v_tool|`` for the velocity form and is required for the others.
+    ``value`` is ``|v_tool|`` for the velocity form (given or not) and is required for the others.
     """
 
     contact_point: np.ndarray
@@ -80,10 +80,13 @@ class GoalSpec:
                 f"GoalSpec: the planner cannot express a goal on {self.quantity!r}; expressible quantities: "
                 f"{', '.join(GOAL_QUANTITIES)}"
             )
-        if self.value is None:
-            if self.quantity != "action.velocity":
-                raise PlanningError(f"GoalSpec: a goal on {self.quantity} needs its value ({self.unit})")
-            object.__setattr__(self, "value", float(np.linalg.norm(self.v_tool)))
+        speed = float(np.linalg.norm(self.v_tool))
+        if self.quantity == "action.velocity":
+            if self.value is not None and not math.isclose(float(self.value), speed, rel_tol=1e-9):
+                raise PlanningError(f"GoalSpec: a velocity goal's value is the speed |v_tool| = {speed} m/s, got {self.value!r}")
+            object.__setattr__(self, "value", speed)
+        elif self.value is None:
+            raise PlanningError(f"GoalSpec: a goal on {self.quantity} needs its value ({self.unit})")
         value = float(self.value)
         if not (math.isfinite(value) and value > 0.0):
             raise PlanningError(f"GoalSpec: value of {self.quantity} must be a positive number ({self.unit}), got {self.value!r}")

@@ -68,6 +68,8 @@ def test_a_goal_on_a_quantity_the_planner_cannot_express_is_refused():
         GoalSpec([0, 0, 0], [0, 0, -1.0], quantity="simulation.stress", value=1e6)
     with pytest.raises(PlanningError, match="needs its value"):
         GoalSpec([0, 0, 0], [0, 0, -1.0], quantity="action.kinetic_energy")
+    with pytest.raises(PlanningError, match=r"velocity goal's value is the speed \|v_tool\| = 2.0 m/s"):
+        GoalSpec([0, 0, 0], [0, 0, -2.0], value=3.0)
     with pytest.raises(PlanningError, match="positive"):
         GoalSpec([0, 0, 0], [0, 0, -1.0], quantity="action.momentum", value=-1.0)
 

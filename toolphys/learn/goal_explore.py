@@ -13,8 +13,9 @@ With the effect ``E``, the PRG's Simulation variables ``S`` and Action variables
 
 The exported goal is the mean of the sampled goals: ``v_tool = mean(v_tool_i)`` (m/s),
 ``d_tool = mean(d_tool_i)`` (rad), with their standard deviations in ``meta``, and on the
-quantity they share (`toolphys.goal`) ``value = mean(value_i)`` with ``tolerance = std / mean``
-of the values, as the learn job and the pipeline write it.
+quantity they share (`toolphys.goal`) ``value = mean(value_i)`` (for a velocity goal the speed
+of the mean velocity) with ``tolerance = std / mean`` of the values, as the learn job and the
+pipeline write it.
 """
 
 from __future__ import annotations
@@ -81,7 +82,8 @@ def action_conditional(sampler: GoalSampler, effect: float) -> GaussianMixture:
 
 
 def goal_table(goals: Sequence[GoalSpec]) -> pl.DataFrame:
-    """One row per sampled goal: ``v_x, v_y, v_z, speed`` (m/s) and ``d_tool`` (rad)."""
+    """One row per sampled goal: ``v_x, v_y, v_z, speed`` (m/s), ``d_tool`` (rad) and ``value``,
+    the goal's quantity in its unit (the speed for a velocity goal)."""
     v = np.array([g.v_tool for g in goals], dtype=float).reshape(-1, 3)
     return pl.DataFrame(
         {
@@ -90,6 +92,7 @@ def goal_table(goals: Sequence[GoalSpec]) -> pl.DataFrame:
             "v_z": v[:, 2],
             "speed": np.linalg.norm(v, axis=1),
             "d_tool": np.array([g.d_tool for g in goals], dtype=float),
+            "value": np.array([g.value for g in goals], dtype=float),
         }
     )
 
@@ -106,14 +109,15 @@ def mean_goal(goals: Sequence[GoalSpec], effect: float, *, target: str = "effect
     v = np.array([g.v_tool for g in goals], dtype=float)
     d = np.array([g.d_tool for g in goals], dtype=float)
     values = np.array([g.value for g in goals], dtype=float)
+    quantity = quantities.pop()
     return GoalSpec(
         contact_point=contact_point,
         v_tool=v.mean(axis=0),
         d_tool=float(d.mean()),
         meta={"effect": {target: float(effect)}, "samples": len(goals), "v_tool_std": v.std(axis=0).tolist(),
               "d_tool_std": float(d.std()), **(meta or {})},
-        quantity=quantities.pop(),
-        value=float(values.mean()),
+        quantity=quantity,
+        value=None if quantity == "action.velocity" else float(values.mean()),
         tolerance=float(values.std() / values.mean()),
     )
 
