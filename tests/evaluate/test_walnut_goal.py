@@ -21,7 +21,7 @@ def _planted_strikes(n=120, seed=4):
     mass, speed = rng.uniform(0.3, 3.0, n), rng.uniform(0.5, 4.0, n)
     energy = 0.5 * mass * speed**2
     force = 300.0 * np.sqrt(energy) * (1 + 0.01 * rng.standard_normal(n))
-    broken = 1e-4 * force
+    broken = 2e-4 * force
     effect = np.where(broken < 0.02, "uncracked", np.where(broken < 0.15, "cracked", "smashed"))
     return pl.DataFrame({"status": ["ok"] * n, "effect": effect, "action.effective_mass": mass,
                          "action.velocity.z": -speed, "action.kinetic_energy": energy,
@@ -47,6 +47,9 @@ def test_the_goal_is_learned_on_the_energy_the_prg_reaches(planted, tmp_path):
     assert energy.min() <= goal.value <= energy.max()  # a cracking energy
     assert goal.contact_point.tolist() == [0.0, 0.0, pytest.approx(target_top(load_target(size.target)))]
     assert "action.kinetic_energy" in learned.describe() and "J" in learned.describe()
+    smashed, desired = learned.alternatives["smashed"]  # the desired effect is a choice: a harder strike
+    assert desired > learned.effect and smashed.value > goal.value
+    assert f"For a smashed walnut (effect.broken_fraction = {desired:.4g})" in learned.describe()
 
 
 def test_a_learned_goal_carries_to_each_robots_contact_point():

@@ -34,7 +34,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-__all__ = ["PipelineSettings", "PipelineResult", "run_pipeline", "learn_goal", "task_with_target",
+__all__ = ["PipelineSettings", "PipelineResult", "run_pipeline", "learn_goal", "status_goal", "task_with_target",
            "simulate_demonstrations"]
 
 
@@ -124,27 +124,50 @@ def learn_goal(frame, *, contact_point, samples: int, seed: int, max_time: float
     Returns ``(goal, prg, desired effect value)``; raises `toolphys.errors.LearnError` when the
     data cannot explain ``effect`` or no trial is cracked.
     """
-    import numpy as np
+    import polars as pl
+
+    from toolphys.learn import OperonEngine, idsr
+
+    ok = frame.filter(pl.col("status") == "ok")
+    engine = OperonEngine(population_size=200, generations=100, max_evaluations=20_000, restarts=1)
+    _check_status(ok, "cracked")
+    prg = idsr(ok, effect, seed=seed, max_time=max_time, engine=engine, exclude=("simulation.broken_faces",),
+               drop_constant=True)
+    goal, desired = status_goal(ok, prg, "cracked", contact_point=contact_point, samples=samples, seed=seed)
+    return goal, prg, desired
+
+
+def _check_status(ok, status: str) -> None:
     import polars as pl
 
     from toolphys.errors import LearnError
-    from toolphys.learn import GoalSampler, OperonEngine, idsr
+
+    if not ok.filter(pl.col("effect") == status).height:
+        raise LearnError(f"none of the {ok.height} simulated trials is {status}; there is no such effect to aim for")
+
+
+def status_goal(ok, prg, status: str, *, contact_point, samples: int, seed: int):
+    """The goal of a walnut judged ``status`` (``"cracked"``, ``"smashed"``, …) along a learned
+    PRG: the desired effect is the median of the PRG's effect over the trials of ``ok`` with that
+    status, the goal the mean of ``samples`` draws (`toolphys.learn.GoalSampler`).
+
+    Returns ``(goal, desired effect value)``; `toolphys.errors.LearnError` when no trial has the status.
+    """
+    import numpy as np
+    import polars as pl
+
+    from toolphys.learn import GoalSampler
     from toolphys.learn.goal_explore import mean_goal
 
-    ok = frame.filter(pl.col("status") == "ok")
-    cracked = ok.filter(pl.col("effect") == "cracked")
-    if not cracked.height:
-        raise LearnError(f"none of the {ok.height} simulated trials cracked the walnut; there is no effect to aim for")
-    engine = OperonEngine(population_size=200, generations=100, max_evaluations=20_000, restarts=1)
-    prg = idsr(ok, effect, seed=seed, max_time=max_time, engine=engine, exclude=("simulation.broken_faces",),
-               drop_constant=True)
-    desired = float(np.median(cracked[effect].to_numpy()))
+    _check_status(ok, status)
+    chosen = ok.filter(pl.col("effect") == status)
+    desired = float(np.median(chosen[prg.target].to_numpy()))
     sampler = GoalSampler(ok, prg, seed=seed)
     goals = sampler.sample(desired, n=samples, seed=seed, contact_point=contact_point)
-    goal = mean_goal(goals, desired, target=effect, contact_point=contact_point,
-                     meta={"source": "learned", "v_tool": "sampled along the PRG" if sampler.action else
+    goal = mean_goal(goals, desired, target=prg.target, contact_point=contact_point,
+                     meta={"source": "learned", "status": status, "v_tool": "sampled along the PRG" if sampler.action else
                            "the data mean: the PRG does not reach the Action level"})
-    return goal, prg, desired
+    return goal, desired
 
 
 def run_pipeline(out, settings: PipelineSettings | None = None, *, executor: str = "local", workers=None,

@@ -10,11 +10,15 @@ Each robot's goal is that goal at its own contact point (`strike_goal` with ``le
 Fig. 4, 6a, 7 and Table I plan for one learned goal. When learning cannot give a goal (no
 cracked trial, nothing explains the effect), the experiments plan for the fixed strike goal and
 the result says why.
+
+The desired effect is a choice: the same PRG gives the goal of a smashed walnut too (the median
+effect of the smashed trials, `toolphys.evaluate.pipeline.status_goal`), which the report shows
+beside the cracked one.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 __all__ = ["WalnutGoal", "walnut_goal", "GOAL_SAMPLES", "GOAL_LEARN_TIME"]
@@ -29,13 +33,15 @@ GOAL_LEARN_TIME = 5.0
 class WalnutGoal:
     """``goal``: the learned `GoalSpec` in the task frame, or None (``source`` then says why the
     fixed goal is used); ``laws``: the PRG's laws with units; ``effect``: the desired value of
-    ``effect.broken_fraction``; ``trials``: demonstrations simulated."""
+    ``effect.broken_fraction``; ``trials``: demonstrations simulated; ``alternatives``: ``{status:
+    (goal, desired effect)}`` of the other effects the PRG can aim for (a smashed walnut)."""
 
     goal: object
     source: str
     laws: dict
     effect: float | None
     trials: int
+    alternatives: dict = field(default_factory=dict)
 
     def goal_for(self, robot, target):
         """This robot's goal at its contact point on ``target`` (the fixed one without a learned goal)."""
@@ -49,10 +55,13 @@ class WalnutGoal:
             return f"Goal: the fixed strike goal (2.5 m/s straight down): {self.source}."
         g = self.goal
         laws = "; ".join(f"`{law}`" for law in self.laws.values())
+        others = "".join(f" For a {status} walnut (effect.broken_fraction = {effect:.4g}) the same PRG asks for "
+                         f"{other.quantity} = {other.value:.4g} {other.unit} (± {100 * other.tolerance:.0f} %)."
+                         for status, (other, effect) in self.alternatives.items())
         return (f"Goal: learned from {self.trials} simulated walnut demonstrations: {g.quantity} = {g.value:.4g} {g.unit} "
                 f"(± {100 * g.tolerance:.0f} %, the mixture's spread) along {[round(float(x), 3) for x in g.direction]}, "
                 f"d_tool {g.d_tool:.3f} rad, for effect.broken_fraction = {self.effect:.4g} (the cracked trials' median). "
-                f"PRG laws: {laws}.")
+                f"PRG laws: {laws}.{others}")
 
 
 def walnut_goal(out, size, *, seed: int = 0, executor: str = "local", workers=None, address=None,
@@ -60,11 +69,12 @@ def walnut_goal(out, size, *, seed: int = 0, executor: str = "local", workers=No
     """The walnut experiments' goal (module docstring) for an `ExperimentSize`; ``size.goal ==
     "default"`` gives the fixed goal without simulating anything."""
     import numpy as np
+    import polars as pl
 
     from toolphys.assets import load_target
     from toolphys.errors import LearnError
     from toolphys.evaluate.experiments.settings import target_top
-    from toolphys.evaluate.pipeline import learn_goal, simulate_demonstrations
+    from toolphys.evaluate.pipeline import learn_goal, simulate_demonstrations, status_goal
 
     if size.goal == "default":
         return WalnutGoal(None, "the ablation (--goal default)", {}, None, 0)
@@ -78,4 +88,10 @@ def walnut_goal(out, size, *, seed: int = 0, executor: str = "local", workers=No
     except LearnError as exc:
         return WalnutGoal(None, f"learning gave no goal: {exc}", {}, None, batch.ok)
     laws = {name: law.with_units() for name, law in prg.expressions.items()}
-    return WalnutGoal(goal, "learned", laws, effect, batch.ok)
+    ok = frame.filter(pl.col("status") == "ok")
+    alternatives = {}
+    try:
+        alternatives["smashed"] = status_goal(ok, prg, "smashed", contact_point=contact, samples=GOAL_SAMPLES, seed=seed)
+    except LearnError:
+        pass  # no smashed trial: nothing to show beside the cracked goal
+    return WalnutGoal(goal, "learned", laws, effect, batch.ok, alternatives)
