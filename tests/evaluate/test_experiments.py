@@ -85,6 +85,30 @@ def test_human_strategies_are_ranked_and_the_human_like_one_is_flagged(tmp_path)
         ExperimentSize(verified=-1)
 
 
+def test_fig4_under_an_energy_goal_ranks_the_person_by_planned_cost():
+    """Fig. 4 for a goal on kinetic energy (the form the walnut PRG's goal takes when it reaches
+    the energy): each strategy strikes at the speed its effective mass asks for, and the person's
+    rank is their place by planned cost among the valid strategies."""
+    from toolphys import load_robot, load_target
+    from toolphys.assets.types import Workspace
+    from toolphys.evaluate.experiments import human_strategies, strike_goal
+    from toolphys.goal import GoalSpec
+
+    workspace = Workspace(0.95, np.array([0.5, -0.25, 0.95]))
+    arm = dataclasses.replace(load_robot("human_arm"), workspace=workspace)
+    energy = GoalSpec([0, 0, 0], [0.0, 0.0, -1.0], quantity="action.kinetic_energy", value=1.0)
+    goal = strike_goal(arm, load_target("walnut"), learned=energy)
+    size = dataclasses.replace(TINY, rolls=(0.0, 1.5 * math.pi), knots=12, verified=0)
+    r = human_strategies(size=size, n=3, workspace=workspace, goal=goal)
+    valid = r.table.filter(pl.col("status") == "ok")
+    assert valid.height >= 2
+    for row in valid.iter_rows(named=True):
+        assert row["strike_speed"] == pytest.approx(math.sqrt(2.0 * 1.0 / row["effective_mass"]), rel=1e-4)
+    human = valid.with_row_index("i").filter(pl.col("human_like"))
+    assert r.human_rank == (int(human["i"][0]) if human.height else None)
+    assert np.all(np.diff(valid["total"].to_numpy()) >= 0)
+
+
 def test_fig4_ranks_every_strategy_and_judges_the_cheapest_by_executing_them():
     """Fig. 4 at the paper's 40 knots, every part and grasp roll, the cheapest executed on the
     coarse walnut with the robot in the loop. The ranking by planned cost puts pounding with the
