@@ -118,11 +118,12 @@ def simulate_demonstrations(out: Path, *, target: str, steps: int, demos: int, s
 
 
 def learn_goal(frame, *, contact_point, samples: int, seed: int, max_time: float,
-               effect: str = "effect.broken_fraction"):
-    """IDSR on the dataset and the goal of a cracked walnut (module docstring, step 2).
+               effect: str = "effect.broken_fraction", status: str = "cracked"):
+    """IDSR on the dataset and the goal of a target judged ``status`` (module docstring, step 2:
+    a cracked walnut).
 
     Returns ``(goal, prg, desired effect value)``; raises `toolphys.errors.LearnError` when the
-    data cannot explain ``effect`` or no trial is cracked.
+    data cannot explain ``effect`` or no trial has the status.
     """
     import polars as pl
 
@@ -130,10 +131,10 @@ def learn_goal(frame, *, contact_point, samples: int, seed: int, max_time: float
 
     ok = frame.filter(pl.col("status") == "ok")
     engine = OperonEngine(population_size=200, generations=100, max_evaluations=20_000, restarts=1)
-    _check_status(ok, "cracked")
+    _check_status(ok, status)
     prg = idsr(ok, effect, seed=seed, max_time=max_time, engine=engine, exclude=("simulation.broken_faces",),
                drop_constant=True)
-    goal, desired = status_goal(ok, prg, "cracked", contact_point=contact_point, samples=samples, seed=seed)
+    goal, desired = status_goal(ok, prg, status, contact_point=contact_point, samples=samples, seed=seed)
     return goal, prg, desired
 
 

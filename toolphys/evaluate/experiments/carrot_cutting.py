@@ -1,7 +1,8 @@
 """Experiment 4 (paper Fig. 8): cutting the carrot — the knife with and without the orientation
 goal, and the hammer used as a knife.
 
-Per robot, three plans for a downward cut at the carrot's top centre (speed ``speed``):
+Per robot, three plans for a downward cut at the carrot's top centre (speed ``speed``, or the
+carrot PRG's learned goal, ``goal``: its quantity, direction and ``d_tool``):
 
 * ``knife, velocity only`` — the planner is told the velocity but not the orientation: every
   (grasp, striking part, roll) of the knife and every ``d_tool`` of ``free_angles`` is planned
@@ -22,8 +23,9 @@ the tool's median part area says whether it chose a narrow edge.
 
 from __future__ import annotations
 
+import dataclasses
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -50,6 +52,15 @@ class CarrotCutting:
     table: object
     strategies: dict
     speed: float
+    goals: dict = field(default_factory=dict)
+
+    @property
+    def asked(self) -> str:
+        """What the cut was planned for, in words."""
+        goal = next(iter(self.goals.values()), None)
+        if goal is None or goal.quantity == "action.velocity":
+            return f"{self.speed:g} m/s" if goal is None else f"{goal.speed:.3g} m/s"
+        return f"{goal.quantity} = {goal.value:.3g} {goal.unit}"
 
 
 def contact_angles(strategy) -> tuple[float, float]:
@@ -81,12 +92,14 @@ def _cheapest(strategies, max_blade_angle=None):
     return min(valid, key=lambda s: s.total) if valid else strategies[0]
 
 
-def carrot_cutting(*, speed: float = 1.0, size: ExperimentSize | None = None, out=None, executor: str = "serial",
+def carrot_cutting(*, speed: float = 1.0, goal=None, size: ExperimentSize | None = None, out=None, executor: str = "serial",
                    workers: int | None = None, address: str | None = None, seed: int = 0,
                    free_angles=FREE_ANGLES, max_blade_angle: float = math.radians(15.0)) -> CarrotCutting:
     """Plan the three cutting variants for each robot of ``size.robots`` (module docstring).
 
     speed : cutting speed at contact (m/s; the shipped carrot demonstrations cut at ≥ 0.6 m/s).
+    goal : a `toolphys.evaluate.experiments.learned_goal.LearnedGoal` of the carrot: plan for it
+        instead (the velocity-only plan with its ``d_tool`` replaced by each free angle), or None.
     free_angles : the ``d_tool`` (rad) the velocity-only plan chooses from.
     max_blade_angle : blade angle (rad) the oriented plan must meet when one of its strategies
         can (the shipped demonstrations cut below 15°).
@@ -102,21 +115,23 @@ def carrot_cutting(*, speed: float = 1.0, size: ExperimentSize | None = None, ou
     size = size or ExperimentSize.full()
     carrot = load_target("carrot")
     knife, hammer = load_tool("knife"), load_tool("hammer")
-    rows, strategies = [], {}
+    rows, strategies, goals = [], {}, {}
     for name in size.robots:
         robot = load_robot(name)
         common = dict(executor=executor, workers=workers, address=address, rolls=size.rolls, knots=size.knots,
                       seed=seed, compile=size.compile)
         parts = candidate_parts(knife, size.max_parts)
+        cut = goal.goal_for(robot, carrot, speed=speed) if goal is not None else strike_goal(robot, carrot, speed=speed)
+        goals[name] = cut
         free = [s for d in free_angles
-                for s in search(robot, knife, strike_goal(robot, carrot, speed=speed, d_tool=d), affordances=parts,
+                for s in search(robot, knife, dataclasses.replace(cut, d_tool=d), affordances=parts,
                                 functionals=parts, out=batch_subfolder(out, f"{name}-knife-free-{d!r}"),
                                 **common).strategies]
-        oriented = search(robot, knife, strike_goal(robot, carrot, speed=speed), affordances=parts,
+        oriented = search(robot, knife, cut, affordances=parts,
                           functionals=[knife.human_strike], out=batch_subfolder(out, f"{name}-knife-oriented"),
                           **common).strategies
         hparts = candidate_parts(hammer, size.max_parts)
-        as_knife = search(robot, hammer, strike_goal(robot, carrot, speed=speed), affordances=hparts,
+        as_knife = search(robot, hammer, cut, affordances=hparts,
                           functionals=hparts, out=batch_subfolder(out, f"{name}-hammer"), **common).strategies
         median_area = {t.name: float(np.median([p.area for p in t.parts])) for t in (knife, hammer)}
         for variant, found, tool in zip(VARIANTS, (free, oriented, as_knife), (knife, knife, hammer), strict=True):
@@ -131,7 +146,7 @@ def carrot_cutting(*, speed: float = 1.0, size: ExperimentSize | None = None, ou
                 "part_area": float(tool.part(best.functional).area) if best.ok else math.nan,
                 "median_part_area": median_area[tool.name], "valid": sum(s.ok for s in found), "searched": len(found),
             })
-    return CarrotCutting(table=pl.DataFrame(rows), strategies=strategies, speed=float(speed))
+    return CarrotCutting(table=pl.DataFrame(rows), strategies=strategies, speed=float(speed), goals=goals)
 
 
 def draw_carrot_cutting(result: CarrotCutting, path) -> Path:
@@ -157,5 +172,5 @@ def draw_carrot_cutting(result: CarrotCutting, path) -> Path:
     twin.plot(x, np.degrees(table["d_tool"].to_numpy()), "k^", mfc="none", label="normal–velocity angle (°)")
     twin.set_ylabel("angle at contact (°)")
     twin.legend(fontsize=7, loc="upper left")
-    ax.set_title(f"cutting the carrot at {result.speed:g} m/s")
+    ax.set_title(f"cutting the carrot for {result.asked}")
     return save_figure(fig, path)

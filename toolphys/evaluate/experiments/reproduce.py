@@ -87,24 +87,25 @@ def _check_size(out: Path, size: ExperimentSize) -> None:
         path.write_text(json.dumps(size.to_dict(), indent=2))
 
 
-def _walnut_goal(out: Path, size: ExperimentSize, seed: int, batches: dict, progress: bool, log):
-    """The walnut experiments' goal, learned once per folder (cached as ``walnut_goal.pkl``)."""
+def _learned_goals(out: Path, size: ExperimentSize, seed: int, log) -> dict:
+    """``{task: LearnedGoal}`` of the walnut and the carrot, learned once per folder (cached as
+    ``goals.pkl``); the fixed goals for ``size.goal == "default"``."""
     from toolphys.batch import write_atomic
-    from toolphys.evaluate.experiments.walnut_goal import walnut_goal
+    from toolphys.evaluate.experiments.learned_goal import LEARNED_TASKS, fixed_goal, learned_goal
 
     if size.goal == "default":
-        return walnut_goal(out, size)
-    cache = out / "walnut_goal.pkl"
+        return {task: fixed_goal(task, "the ablation (--goal default)") for task in LEARNED_TASKS}
+    cache = out / "goals.pkl"
     if cache.is_file():
-        learned = pickle.loads(cache.read_bytes())
-        log(f"[0/5] walnut goal: loaded from {cache}")
-        return learned
+        log(f"[0/5] goals: loaded from {cache}")
+        return pickle.loads(cache.read_bytes())
     t = time.perf_counter()
-    learned = walnut_goal(out / "walnut_goal", size, seed=seed, progress=progress, **batches)
-    record_timing(out, "walnut_goal", time.perf_counter() - t, accumulate=False)
-    write_atomic(cache, pickle.dumps(learned))
-    log(f"[0/5] walnut goal: {learned.describe()}")
-    return learned
+    goals = {task: learned_goal(task, seed=seed) for task in LEARNED_TASKS}
+    record_timing(out, "goals", time.perf_counter() - t, accumulate=False)
+    write_atomic(cache, pickle.dumps(goals))
+    for learned in goals.values():
+        log(f"[0/5] {learned.describe()}")
+    return goals
 
 
 def reproduce(out, size: ExperimentSize | None = None, *, executor: str = "local", workers: int | None = None,
@@ -113,9 +114,9 @@ def reproduce(out, size: ExperimentSize | None = None, *, executor: str = "local
     """Run (or resume) the five experiments into ``out`` and write ``out/report.md``.
 
     goals : ``{robot: GoalSpec}`` for the walnut experiments; default: the goal ``size.goal`` says
-    (`toolphys.evaluate.experiments.walnut_goal`: the walnut PRG's, learned first into
-    ``out/walnut_goal/`` and cached as ``out/walnut_goal.pkl``, or the fixed strike goal), at
-    each robot's contact point, the person of Fig. 4 included.
+    (`toolphys.evaluate.experiments.learned_goal`: the walnut PRG's, learned first from the
+    shipped dataset and cached as ``out/goals.pkl``, or the fixed strike goal), at each robot's
+    contact point, the person of Fig. 4 included; Fig. 8 plans for the carrot PRG's goal.
     """
     from toolphys.assets import load_robot, load_target
     from toolphys.batch import write_atomic
@@ -131,16 +132,16 @@ def reproduce(out, size: ExperimentSize | None = None, *, executor: str = "local
             "unconventional_tools": ex.draw_unconventional_tools, "carrot_cutting": ex.draw_carrot_cutting,
             "success_rates": ex.draw_success_rates}
     batches = {"executor": executor, "workers": workers, "address": address}
-    learned = _walnut_goal(out, size, seed, batches, progress, log)
+    learned = _learned_goals(out, size, seed, log)
     walnut = load_target("walnut")
     if goals is None:
-        goals = {name: learned.goal_for(load_robot(name), walnut) for name in size.robots}
+        goals = {name: learned["walnut"].goal_for(load_robot(name), walnut) for name in size.robots}
 
     def run(key):
         where = {"out": out / key, **batches}
         if key == "human_strategies":
             return ex.human_strategies(size=size, seed=seed, progress=progress,
-                                       goal=learned.goal_for(load_robot("human_arm"), walnut), **where)
+                                       goal=learned["walnut"].goal_for(load_robot("human_arm"), walnut), **where)
         if key == "mimic_vs_best":
             return ex.mimic_vs_best(goals=goals, size=size, seed=seed, progress=progress, **where)
         if key == "unconventional_tools":
@@ -149,7 +150,7 @@ def reproduce(out, size: ExperimentSize | None = None, *, executor: str = "local
             return ex.unconventional_tools(goals=best.goals, size=size, seed=seed, searches=searches,
                                            progress=progress, **where)
         if key == "carrot_cutting":
-            return ex.carrot_cutting(size=size, seed=seed, **where)
+            return ex.carrot_cutting(size=size, seed=seed, goal=learned["carrot"], **where)
         best = results["mimic_vs_best"]
         given = {(r, "in_ocp"): best.strategies[(r, "best")] for r in size.robots}
         return ex.success_rates(goals=best.goals, size=size, seed=seed, strategies=given, progress=progress, **where)
@@ -175,7 +176,7 @@ def reproduce(out, size: ExperimentSize | None = None, *, executor: str = "local
     duration = time.perf_counter() - start
     timings = stored_timings(out)
     report = write_report(out, results, figures=figures, duration=duration, timings=timings, size=size,
-                          goal=learned.describe(),
+                          goal="\n\n".join(g.describe() for g in learned.values()),
                           notes={"success_rates": "Table I's trials resume one by one from "
                                                   f"{out / 'success_rates' / 'trials'}."})
     return Reproduction(results=results, figures=figures, report=report, duration=duration, resumed=tuple(resumed),

@@ -42,9 +42,9 @@ class ExperimentSize:
     successful (`toolphys.evaluate.robust_ranking`).
     tools : the objects of Fig. 7.  robots : the robots of Fig. 6a, 7 and Table I.  verified :
     Fig. 4's cheapest strategies executed on the walnut (target, steps as above).  goal :
-    ``"learned"`` (the walnut PRG's goal, `toolphys.evaluate.experiments.walnut_goal`, learned from
-    ``demos`` demonstrations simulated on ``target`` for ``steps`` steps) or ``"default"`` (the
-    fixed strike goal, `strike_goal`: the ablation).  compile :
+    ``"learned"`` (each task's PRG goal, learned from its shipped dataset,
+    `toolphys.evaluate.experiments.learned_goal`) or ``"default"`` (the fixed goals, `strike_goal`:
+    the ablation).  compile :
     solve compiled C (`toolphys.plan.compiled`: about 5x faster per solve after a one-off build
     of tens of seconds per robot, knots and goal mode, cached on disk).
     """
@@ -63,7 +63,6 @@ class ExperimentSize:
     robots: tuple = ("baxter_right", "ur5")
     verified: int = 20
     goal: str = "learned"
-    demos: int = 40
     compile: bool = True
 
     def __post_init__(self):
@@ -76,8 +75,6 @@ class ExperimentSize:
                 raise ConfigError(f"ExperimentSize: {name} must be at least 1, got {getattr(self, name)}")
         if self.goal not in GOAL_SOURCES:
             raise ConfigError(f"ExperimentSize: goal must be one of {', '.join(GOAL_SOURCES)}, got {self.goal!r}")
-        if int(self.demos) < 1:
-            raise ConfigError(f"ExperimentSize: demos must be at least 1, got {self.demos}")
         if int(self.verified) < 0:
             raise ConfigError(f"ExperimentSize: verified must be at least 0, got {self.verified}")
 

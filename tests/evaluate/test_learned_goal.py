@@ -1,16 +1,13 @@
-"""The walnut experiments' goal (issue 21 §3): learned along the PRG on the quantity it reaches,
+"""The experiments' goals (issue 21 §3): learned along the PRG on the quantity it reaches,
 carried to every robot's contact point, or the fixed goal as the ablation."""
-
-import dataclasses
 
 import numpy as np
 import polars as pl
 import pytest
 
-import toolphys.evaluate.pipeline as pipeline
-from toolphys import load_robot, load_target
-from toolphys.evaluate.experiments.settings import ExperimentSize, target_top
-from toolphys.evaluate.experiments.walnut_goal import WalnutGoal, walnut_goal
+from toolphys import ConfigError, load_robot, load_target
+from toolphys.evaluate.experiments.learned_goal import LearnedGoal, fixed_goal, learned_goal
+from toolphys.evaluate.experiments.settings import target_top
 from toolphys.goal import GoalSpec
 
 
@@ -28,28 +25,27 @@ def _planted_strikes(n=120, seed=4):
                          "simulation.contact_force": force, "effect.broken_fraction": broken})
 
 
-@pytest.fixture
-def planted(monkeypatch):
-    frame = _planted_strikes()
-    batch = type("Batch", (), {"ok": frame.height})()
-    monkeypatch.setattr(pipeline, "simulate_demonstrations", lambda out, **_: (frame, batch, None, frame.height))
-    return frame
-
-
-def test_the_goal_is_learned_on_the_energy_the_prg_reaches(planted, tmp_path):
-    size = dataclasses.replace(ExperimentSize.quick(), goal="learned")
-    learned = walnut_goal(tmp_path, size, executor="serial", progress=False)
+def test_the_goal_is_learned_on_the_energy_the_prg_reaches():
+    planted = _planted_strikes()
+    learned = learned_goal("walnut", dataset=planted)
     assert learned.source == "learned", learned.source
+    assert learned.trials == planted.height
     goal = learned.goal
     assert goal.quantity == "action.kinetic_energy" and goal.unit == "J"
     cracked = planted.filter(pl.col("effect") == "cracked")
     energy = cracked["action.kinetic_energy"].to_numpy()
     assert energy.min() <= goal.value <= energy.max()  # a cracking energy
-    assert goal.contact_point.tolist() == [0.0, 0.0, pytest.approx(target_top(load_target(size.target)))]
+    assert goal.contact_point.tolist() == [0.0, 0.0, pytest.approx(target_top(load_target("walnut")))]
     assert "action.kinetic_energy" in learned.describe() and "J" in learned.describe()
     smashed, desired = learned.alternatives["smashed"]  # the desired effect is a choice: a harder strike
     assert desired > learned.effect and smashed.value > goal.value
     assert f"For a smashed walnut (effect.broken_fraction = {desired:.4g})" in learned.describe()
+
+
+def test_without_a_trial_of_the_desired_status_the_fixed_goal_is_used_and_says_why():
+    uncracked = _planted_strikes().with_columns(pl.lit("uncracked").alias("effect"))
+    learned = learned_goal("walnut", dataset=uncracked)
+    assert learned.goal is None and "none of the 120 simulated trials is cracked" in learned.source
 
 
 def test_a_learned_goal_carries_to_each_robots_contact_point():
@@ -57,16 +53,19 @@ def test_a_learned_goal_carries_to_each_robots_contact_point():
     walnut = load_target("walnut")
     for name in ("ur5", "baxter_right", "human_arm"):
         robot = load_robot(name)
-        placed = WalnutGoal(goal, "learned", {}, 0.05, 40).goal_for(robot, walnut)
+        placed = LearnedGoal("walnut", goal, "learned", {}, 0.05, 40).goal_for(robot, walnut)
         np.testing.assert_allclose(placed.contact_point, robot.workspace.target_position + [0, 0, target_top(walnut)])
         assert (placed.quantity, placed.value, placed.tolerance, placed.d_tool) == ("action.momentum", 2.0, 0.1, 0.2)
         assert placed.meta["source"] == "learned"
 
 
-def test_the_ablation_plans_for_the_fixed_goal_without_simulating(monkeypatch, tmp_path):
-    monkeypatch.setattr(pipeline, "simulate_demonstrations", lambda *a, **k: pytest.fail("simulated for the ablation"))
-    ablation = walnut_goal(tmp_path, dataclasses.replace(ExperimentSize.quick(), goal="default"))
+def test_the_ablation_plans_for_the_fixed_goal():
+    ablation = fixed_goal("walnut", "the ablation (--goal default)")
     fixed = ablation.goal_for(load_robot("ur5"), load_target("walnut"))
     assert (fixed.quantity, fixed.value) == ("action.velocity", 2.5)
     assert fixed.direction.tolist() == [0.0, 0.0, -1.0]
-    assert "fixed strike goal" in ablation.describe()
+    assert ablation.describe() == "Goal of the walnut experiments: the fixed goal: the ablation (--goal default)."
+    cut = fixed_goal("carrot", "x").goal_for(load_robot("ur5"), load_target("carrot"), speed=1.0)
+    assert cut.v_tool.tolist() == [0.0, 0.0, -1.0]
+    with pytest.raises(ConfigError, match="tasks with one: walnut, carrot"):
+        learned_goal("mug")
