@@ -102,6 +102,31 @@ def test_a_power_to_a_float_exponent_is_not_cancelled():
     assert done.returncode == 0 and done.stdout.strip() == "ok", done.stderr[-2000:]
 
 
+def test_a_power_to_a_symbolic_exponent_is_not_cancelled():
+    """A front law of a Feynman fit (I.30.5 at 1 % noise, session 12's run): made exact, its
+    powers of constants to the exponents ``c d/λ`` sent sympy's heuristic GCD into integers so
+    large that one fit ran for hours. In a child process with a time limit, so that a regression
+    fails instead of hanging the tests."""
+    code = textwrap.dedent(
+        """
+        import sympy
+        from toolphys.learn.simplify import tidy
+        law = sympy.sympify(
+            "-0.256476135613534*lambd/(0.141983170624731*1.72287524864118**(1.44101341722314*d/lambd)*d*n**(5.975"
+            "631820909*d/lambd) - 2.77498258717675*2.44453484648997**(2.41653089638809*d/lambd)*d*n*n**(3.5978223"
+            "7232055*d/lambd)) - 1.94420661347366*lambd/(-0.000744391357134386*0.331206490365232**(0.901679926097"
+            "57*d/lambd)*d*n**(13.3576260109727*d/lambd) - 1.370148499925*1.84398038308796**(3.27370877519316*d/l"
+            "ambd)*d*n*n**(2.01584531449585*d/lambd)) - 2.32187191873964*lambd/(-2.29839507050398*d*n + 0.0305054"
+            "606341985*d) - 0.00189334909848975"
+        )
+        assert tidy(law) == law
+        print("ok")
+        """
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0 and done.stdout.strip() == "ok", done.stderr[-2000:]
+
+
 def test_functions_of_small_arguments_become_their_taylor_polynomials():
     v = sympy.Symbol("v")
     X = np.linspace(-4.0, -1.0, 50)[:, None]

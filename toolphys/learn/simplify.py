@@ -69,15 +69,17 @@ def tidy(expr: sympy.Expr) -> sympy.Expr:
 
     The floats are made exact rationals, ``cancel(together(·))`` is applied and the rationals are
     made floats again. This removes redundant constants a search leaves in quotients, e.g.
-    ``0.85 k1 k2 / (0.85 k1 + 0.85 k2)`` becomes ``k1 k2 / (k1 + k2)``. Laws with functions
-    other than powers, or with a power to a floating-point exponent, are not cancelled (an exact
-    ``(1.08 - v²/c²)**0.6006`` has an exponent of numerator ~2⁵², and sympy's ``cancel`` raises
-    a rational to that power: the memory runs out). In every law a power of an exponential is
+    ``0.85 k1 k2 / (0.85 k1 + 0.85 k2)`` becomes ``k1 k2 / (k1 + k2)``. Only rational functions
+    are cancelled: laws with functions other than powers, or with a power to any exponent but an
+    integer, are not (an exact ``(1.08 - v²/c²)**0.6006`` has an exponent of numerator ~2⁵², and
+    sympy's ``cancel`` raises a rational to that power: the memory runs out; an exact
+    ``(0.4047 x2/x1)**(x2/(3 x1))``, a symbolic exponent over a base with a constant of
+    denominator ~2⁵², sends its heuristic GCD into a recursion that does not end). In every law a power of an exponential is
     merged, ``exp(a)**b = exp(a·b)`` (true for real ``a`` and ``b``), so that
     ``exp(-0.44 θ)**(1.15 θ)`` has one constant, ``exp(-0.50 θ²)``, which can be rounded.
     """
     expr = expr.replace(lambda e: e.is_Pow and isinstance(e.base, sympy.exp), lambda e: sympy.exp(e.base.args[0] * e.exp))
-    if expr.atoms(sympy.Function) or any(isinstance(power.exp, sympy.Float) for power in expr.atoms(sympy.Pow)):
+    if expr.atoms(sympy.Function) or any(not power.exp.is_Integer for power in expr.atoms(sympy.Pow)):
         return expr
     exact = expr.xreplace({f: sympy.Rational(f) for f in expr.atoms(sympy.Float)})
     try:
