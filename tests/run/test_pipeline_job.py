@@ -35,3 +35,8 @@ def test_jobs_have_help_and_reject_bad_options(job, tmp_path):
 def test_pipeline_job_rejects_zero_rolls(tmp_path):
     done = _run("pipeline", "--rolls", "0", "--out", str(tmp_path / "x"), cwd=tmp_path)
     assert done.returncode != 0 and "--rolls must be at least 1, got 0" in (done.stderr + done.stdout)
+
+
+def test_reproduce_refuses_an_ablation_without_the_learned_goal(tmp_path):
+    done = _run("reproduce", "--goal", "default", "--ablation", "--out", str(tmp_path / "x"), cwd=tmp_path)
+    assert done.returncode != 0 and "--ablation sets the fixed goal beside the learned one" in (done.stderr + done.stdout)

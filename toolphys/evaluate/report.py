@@ -204,7 +204,7 @@ def _timings(timings: dict) -> str:
 
 def render_report(results: dict, *, figures: dict | None = None, duration: float | None = None,
                   timings: dict | None = None, size=None, notes: dict | None = None, goal: str | None = None,
-                  title: str = "toolphys reproduction report") -> str:
+                  appendix: list[str] | None = None, title: str = "toolphys reproduction report") -> str:
     """The report's markdown.
 
     Parameters
@@ -216,8 +216,9 @@ def render_report(results: dict, *, figures: dict | None = None, duration: float
         of a resumed run (`toolphys.evaluate.experiments.reproduce.record_timing`).
     size : the `ExperimentSize`.
     notes : ``{section key: text}`` (e.g. why a section did not run).
-    goal : the paragraph saying which goal the walnut experiments planned for
-        (`toolphys.evaluate.experiments.walnut_goal.WalnutGoal.describe`).
+    goal : the paragraphs saying which goals the experiments planned for
+        (`toolphys.evaluate.experiments.learned_goal.LearnedGoal.describe`).
+    appendix : markdown lines after the sections (`toolphys.evaluate.goal_ablation.ablation_section`).
     """
     from toolphys.evaluate.experiments.success_rates import PAPER
 
@@ -247,6 +248,7 @@ def render_report(results: dict, *, figures: dict | None = None, duration: float
             lines += [f"Paper: {paper} (200 trials of 77.08 min each).", ""]
         else:
             lines += [f"Paper: {PAPER_FINDINGS[key]}", ""]
+    lines += appendix or []
     return "\n".join(lines)
 
 

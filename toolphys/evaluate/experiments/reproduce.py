@@ -15,6 +15,7 @@ the run's duration over all its invocations.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import pickle
 import time
@@ -110,13 +111,16 @@ def _learned_goals(out: Path, size: ExperimentSize, seed: int, log) -> dict:
 
 def reproduce(out, size: ExperimentSize | None = None, *, executor: str = "local", workers: int | None = None,
               address: str | None = None, seed: int = 0, goals: dict | None = None, progress: bool = True,
-              log=print) -> Reproduction:
+              log=print, ablation: bool = False) -> Reproduction:
     """Run (or resume) the five experiments into ``out`` and write ``out/report.md``.
 
     goals : ``{robot: GoalSpec}`` for the walnut experiments; default: the goal ``size.goal`` says
     (`toolphys.evaluate.experiments.learned_goal`: the walnut PRG's, learned first from the
     shipped dataset and cached as ``out/goals.pkl``, or the fixed strike goal), at each robot's
     contact point, the person of Fig. 4 included; Fig. 8 plans for the carrot PRG's goal.
+    ablation : with the learned goals, also run the experiments for the fixed goals into
+        ``out/ablation/`` (resumable likewise) and add the two side by side to the report
+        (`toolphys.evaluate.goal_ablation`).
     """
     from toolphys.assets import load_robot, load_target
     from toolphys.batch import write_atomic
@@ -173,10 +177,17 @@ def reproduce(out, size: ExperimentSize | None = None, *, executor: str = "local
             write_atomic(cache, pickle.dumps(_strip(results[key])))
             log(f"[{i}/5] {key}: done in {elapsed:.1f} s")
         figures[key] = draw[key](results[key], out / f"{key}.png")
+    appendix = None
+    if ablation and size.goal == "learned":
+        from toolphys.evaluate.goal_ablation import ablation_section
+
+        fixed = reproduce(out / "ablation", dataclasses.replace(size, goal="default"), executor=executor,
+                          workers=workers, address=address, seed=seed, progress=progress, log=log)
+        appendix = ablation_section(results, fixed.results)
     duration = time.perf_counter() - start
     timings = stored_timings(out)
     report = write_report(out, results, figures=figures, duration=duration, timings=timings, size=size,
-                          goal="\n\n".join(g.describe() for g in learned.values()),
+                          goal="\n\n".join(g.describe() for g in learned.values()), appendix=appendix,
                           notes={"success_rates": "Table I's trials resume one by one from "
                                                   f"{out / 'success_rates' / 'trials'}."})
     return Reproduction(results=results, figures=figures, report=report, duration=duration, resumed=tuple(resumed),

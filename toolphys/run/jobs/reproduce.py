@@ -24,6 +24,9 @@ def configure(parser):
     parser.add_argument("--goal", choices=GOAL_SOURCES, default="learned",
                         help="plan the walnut experiments for the walnut PRG's learned goal (default) or the fixed "
                              "2.5 m/s strike goal (the ablation)")
+    parser.add_argument("--ablation", action="store_true",
+                        help="with the learned goal, also run every experiment for the fixed goal into OUT/ablation and "
+                             "report the two side by side")
     add_executor_options(parser, "plans and trials")
     parser.add_argument("--quiet", action="store_true", help="no progress bars")
     add_out_option(parser, "runs/reproduce-<quick|full>-<time>; rerun into it to resume")
@@ -32,15 +35,19 @@ def configure(parser):
 def run(args) -> int:
     import dataclasses
 
+    from toolphys.errors import ConfigError
     from toolphys.evaluate.experiments import ExperimentSize, reproduce
 
     size = ExperimentSize.quick() if args.quick else ExperimentSize.full()
     if args.trials is not None:
         size = dataclasses.replace(size, trials=args.trials)
     size = dataclasses.replace(size, goal=args.goal)
+    if args.ablation and args.goal != "learned":
+        raise ConfigError("--ablation sets the fixed goal beside the learned one; it needs --goal learned, not "
+                          f"--goal {args.goal}")
     out = args.out or Path("runs") / f"reproduce-{'quick' if args.quick else 'full'}-{time.strftime('%Y%m%d-%H%M%S')}"
     result = reproduce(out, size, executor=args.executor, workers=args.workers, address=args.address, seed=args.seed,
-                       progress=not args.quiet)
+                       progress=not args.quiet, ablation=args.ablation)
     table = result.results["success_rates"].table
     for row in table.iter_rows(named=True):
         print(f"  {row['robot']:<13} {row['planner']:<10} {row['successes']}/{row['trials']} cracked "
