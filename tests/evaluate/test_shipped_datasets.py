@@ -88,6 +88,9 @@ def test_the_command_regenerates_a_trial(task, tmp_path):
 
 
 def test_the_pipeline_learns_a_downward_strike_from_the_walnut_dataset(walnut):
+    """The goal of a cracked walnut: a strike downward, on the quantity the PRG's Action level
+    reaches (the velocity when it reaches none of energy, momentum, velocity), asking for a value
+    that the cracked trials delivered."""
     from toolphys.evaluate.pipeline import learn_goal
 
     contact = np.array([0.45, 0.15, 0.78])
@@ -97,11 +100,14 @@ def test_the_pipeline_learns_a_downward_strike_from_the_walnut_dataset(walnut):
     path = prg.path()
     assert path[0] == ("effect.broken_fraction",) and len(path) == 3
     assert "simulation.broken_faces" not in path[1]
-    assert any(v.startswith("action.velocity") for v in path[2])
+    assert all(v.startswith("action.") for v in path[2])
+    bases = {v.split(":")[0] for v in path[2]}
+    reached = [q for q in ("action.kinetic_energy", "action.momentum", "action.velocity") if q in bases]
+    assert goal.quantity == (reached[0] if reached else "action.velocity")
     np.testing.assert_array_equal(goal.contact_point, contact)
-    assert goal.v_tool[2] < 0 and abs(goal.v_tool[2]) > 0.9 * goal.speed  # downward
-    speeds = cracked["action.velocity"].to_numpy()
-    assert speeds.min() <= goal.speed <= walnut["action.velocity"].max()
+    assert goal.direction[2] < -0.9  # downward
+    values = cracked[goal.quantity].to_numpy()
+    assert values.min() <= goal.value <= walnut[goal.quantity].max()
 
 
 @pytest.fixture(scope="module")

@@ -19,12 +19,13 @@ def test_every_registry_unit_parses_and_round_trips(variable):
 
 def test_registry_units_have_their_physical_dimensions():
     units = {v.unit for v in REGISTRY}
-    assert units == {"m", "m/s", "m/s^2", "rad/s", "rad", "J", "N", "m^2", "1", "N s", "Pa"}
+    assert units == {"m", "m/s", "m/s^2", "rad/s", "rad", "J", "N", "m^2", "1", "N s", "Pa", "kg"}
     assert parse_unit("m/s^2") == Dimension.of(m=1, s=-2)
     assert parse_unit("rad/s") == Dimension.of(s=-1)
     assert parse_unit("rad") == parse_unit("1") == DIMENSIONLESS
     assert parse_unit("N s") == Dimension.of(kg=1, m=1, s=-1)  # momentum
     assert parse_unit("J") == Dimension.of(kg=1, m=2, s=-2)
+    assert parse_unit("kg") == Dimension.of(kg=1)  # effective mass
 
 
 @pytest.mark.parametrize(

@@ -17,8 +17,8 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
-from toolphys.assets.visual_meshes import visual_meshes
 from toolphys.errors import PlanningError
+from toolphys.record.robot_meshes import RobotMeshes
 from toolphys.record.stream import open_recording
 
 __all__ = ["record_strategy"]
@@ -62,26 +62,18 @@ def record_strategy(strategy, path, *, vkc=None) -> Path:
         goal = strategy.goal
         rec.log("/goal/velocity", rr.Arrows3D(origins=[goal.contact_point], vectors=[ARROW_SECONDS * goal.v_tool],
                                               colors=[60, 200, 60], labels=["goal v_tool"]), static=True)
-    visual = robot.visual_model
-    links = visual_meshes(visual)
-    for _, name, vertices, faces in links:
-        rec.log(f"/robot/{name}", rr.Mesh3D(vertex_positions=vertices, triangle_indices=faces,
-                                            albedo_factor=[200, 200, 210, 255]), static=True)
+    meshes = RobotMeshes(robot, "/robot")
+    meshes.log_static(rec)
     rec.log("/tool", rr.Mesh3D(vertex_positions=np.asarray(tool.mesh.vertices), triangle_indices=np.asarray(tool.mesh.faces),
                                albedo_factor=[170, 120, 70, 255]), static=True)
     data = model.createData()
-    gdata = visual.createData() if visual is not None else None
     tool_id, f_id = model.getFrameId(vkc.tool_frame), model.getFrameId(vkc.functional_frame)
     for k, t in enumerate(tr["t"]):
         rec.set_time("time", duration=float(t))
         q, v = tr["q"][k], tr["qdot"][k]
         pin.forwardKinematics(model, data, q, v)
         pin.updateFramePlacements(model, data)
-        if visual is not None:
-            pin.updateGeometryPlacements(robot.model, data, visual, gdata)
-        for i, name, _, _ in links:
-            M = gdata.oMg[i]
-            rec.log(f"/robot/{name}", rr.Transform3D(translation=M.translation, mat3x3=M.rotation))
+        meshes.log_pose(rec, q)
         M = data.oMf[tool_id]
         rec.log("/tool", rr.Transform3D(translation=M.translation, mat3x3=M.rotation))
         velocity = pin.getFrameVelocity(model, data, f_id, pin.LOCAL_WORLD_ALIGNED).linear

@@ -49,6 +49,7 @@ from toolphys.record.fragments import (
     status_text,
     vertex_fragments,
 )
+from toolphys.record.robot_meshes import RobotMeshes
 from toolphys.record.stream import open_recording, part_colors
 from toolphys.sim.properties import REGISTRY
 
@@ -180,18 +181,6 @@ def robot_motion(trace):
     return robot, q, np.asarray(arm["task_origin"], float)
 
 
-def _log_robot(rec, motion, k: int, links, state) -> None:
-    import pinocchio as pin
-
-    robot, q, origin = motion
-    model, data, gdata = state
-    pin.forwardKinematics(model, data, q[k])
-    pin.updateGeometryPlacements(model, data, robot.visual_model, gdata)
-    for i, name, _, _ in links:
-        M = gdata.oMg[i]
-        rec.log(f"/scene/robot/{name}", rr.Transform3D(translation=M.translation - origin, mat3x3=M.rotation))
-
-
 def record_trace(trace, path) -> Path:
     """Write the recording of ``trace`` (a `toolphys.sim.Trace`) to ``path`` and return it."""
     meta = trace.meta
@@ -213,16 +202,11 @@ def record_trace(trace, path) -> Path:
     total_peak = max((float(np.linalg.norm(f.sum(axis=0))) for k in range(trace.n_frames)
                       if (f := trace.vertex_field(k, "contact_force")) is not None and len(f)), default=0.0)
     motion = robot_motion(trace)
-    links, state = [], None
-    if motion is not None and motion[0].visual_model is not None:
-        from toolphys.assets.visual_meshes import visual_meshes
-
-        robot = motion[0]
-        links = visual_meshes(robot.visual_model)
-        for _, name, vertices, faces in links:
-            rec.log(f"/scene/robot/{name}", rr.Mesh3D(vertex_positions=vertices, triangle_indices=faces,
-                                                      albedo_factor=[200, 200, 210, 255]), static=True)
-        state = (robot.model, robot.model.createData(), robot.visual_model.createData())
+    meshes = None
+    if motion is not None:
+        robot, arm_q, origin = motion
+        meshes = RobotMeshes(robot, "/scene/robot", origin)
+        meshes.log_static(rec)
     statuses = status_over_time(trace)
     line = None
     for k in range(trace.n_frames):
@@ -239,8 +223,8 @@ def record_trace(trace, path) -> Path:
                                            vertex_colors=colors))
         if trace.tool_rest is not None:
             rec.log("/scene/tool", rr.Mesh3D.from_fields(vertex_positions=trace.tool_surface(k)[0]))
-        if links:
-            _log_robot(rec, motion, k, links, state)
+        if meshes is not None:
+            meshes.log_pose(rec, arm_q[k])
         force = trace.vertex_field(k, "contact_force")
         if force is not None and force_peak > 0:
             active = np.nonzero(np.linalg.norm(force, axis=1) > 1e-6 * force_peak)[0]
