@@ -9,12 +9,12 @@ from toolphys import EvaluationError, load_robot, load_target, load_tool
 from toolphys.evaluate.execution import Trial, execute, success_effect
 from toolphys.evaluate.tool_motion import (
     follow_through_profile,
-    hermite_joint_path,
     strategy_motion,
 )
 from toolphys.goal import GoalSpec
 from toolphys.plan import Planner
 from toolphys.sim.effect import effect_rule
+from toolphys.sim.joint_reference import joint_spline
 
 #: walnut top above the task-frame origin (m): the shipped walnut meshes are 28.2 mm tall
 WALNUT_TOP = 0.0282
@@ -39,15 +39,18 @@ def planned(ur5):
     return out
 
 
-def test_hermite_path_passes_knots_and_reproduces_a_cubic():
+def test_the_joint_spline_passes_the_knots_is_clamped_and_reproduces_a_cubic():
+    """Through the knots' positions with the end velocities, a cubic is reproduced exactly (the
+    clamped spline of a cubic is that cubic); the interior knot velocities are not read."""
     t = np.array([0.0, 0.3, 0.7, 1.0])
     a, b, c, d = 0.5, -1.0, 2.0, -0.7
     q = (a + b * t + c * t**2 + d * t**3)[:, None]
     qdot = (b + 2 * c * t + 3 * d * t**2)[:, None]
+    qdot[1:-1] = 99.0  # interval means in a plan: not the velocity at the knot
     s = np.linspace(0.0, 1.0, 57)
-    pos, vel = hermite_joint_path(t, q, qdot, s)
-    assert np.allclose(pos[:, 0], a + b * s + c * s**2 + d * s**3, atol=1e-12)
-    assert np.allclose(vel[:, 0], b + 2 * c * s + 3 * d * s**2, atol=1e-11)
+    spline = joint_spline(t, q, qdot)
+    assert np.allclose(spline(s)[:, 0], a + b * s + c * s**2 + d * s**3, atol=1e-12)
+    assert np.allclose(spline(s, 1)[:, 0], b + 2 * c * s + 3 * d * s**2, atol=1e-11)
 
 
 def test_follow_through_starts_at_speed_and_stops_after_its_distance():

@@ -213,7 +213,7 @@ def test_under_an_energy_goal_each_objects_speed_follows_from_its_effective_mass
     ur5 = load_robot("ur5")
     energy = GoalSpec([0, 0, 0], [0.0, 0.0, -1.0], quantity="action.kinetic_energy", value=2.0)
     goal = strike_goal(ur5, load_target("walnut"), learned=energy)
-    r = unconventional_tools(goals={"ur5": goal}, size=dataclasses.replace(TINY, tools=("hammer", "rock")))
+    r = unconventional_tools(goals={"ur5": goal}, size=dataclasses.replace(TINY, tools=("hammer", "rock"), rolls=(0.0,)))
     reached = r.table.filter(pl.col("status") == "ok")
     assert reached.height >= 1
     for row in reached.iter_rows(named=True):

@@ -4,8 +4,10 @@ The planner's trajectory ends at the goal instant ``T`` with the functional part
 point moving at the planned tool velocity. The simulator takes a `Demonstration` (tool pose in
 the task frame over time), so the plan is converted in three pieces:
 
-1. **Approach** ``0 ≤ t ≤ T``: the joint path is the cubic Hermite interpolant of the knots
-   ``(t_k, q_k, q̇_k)`` sampled at ``rate`` and at every knot; the tool pose is the VKC's forward kinematics of its
+1. **Approach** ``0 ≤ t ≤ T``: the joint path is the C² cubic spline through the knots'
+   positions, clamped to the start and strike velocities (`toolphys.sim.joint_reference.joint_spline`:
+   the reference the co-simulated controller tracks; a knot's planned velocity is its interval's
+   mean), sampled at ``rate`` and at every knot; the tool pose is the VKC's forward kinematics of its
    ``tool`` frame, ``ᵂT_tool(q(t))``, taken to the task frame: ``ᵀT_tool = (ᵂT_T)⁻¹ ᵂT_tool``
    (``ᵂT_T = robot.workspace.task_to_world``).
 2. **Follow-through** ``T < t ≤ T + t_f``: the tool keeps its orientation ``R_N`` and translates
@@ -32,9 +34,9 @@ import numpy as np
 
 from toolphys.assets.types import Demonstration
 from toolphys.errors import EvaluationError
-from toolphys.sim.joint_reference import hermite_joint_path
+from toolphys.sim.joint_reference import joint_spline
 
-__all__ = ["strategy_motion", "hermite_joint_path", "follow_through_profile", "first_contact_time", "strategy_vkc"]
+__all__ = ["strategy_motion", "follow_through_profile", "first_contact_time", "strategy_vkc"]
 
 #: below this speed (m/s) a plan is taken to end at rest: no follow-through
 REST_SPEED = 1e-6
@@ -161,7 +163,7 @@ def strategy_motion(strategy, *, target=None, vkc=None, workspace=None, rate: fl
     grid = np.linspace(T0, T, n + 1)
     near = np.abs(grid[:, None] - t_knots[None, :]).min(axis=1) < 1e-9
     t = np.union1d(grid[~near], t_knots)  # every knot is a sample
-    q, _ = hermite_joint_path(t_knots, tr["q"], tr["qdot"], t)
+    q = joint_spline(t_knots, tr["q"], tr["qdot"])(t)
     position, rotation = np.empty((len(t), 3)), np.empty((len(t), 3, 3))
     for i, qi in enumerate(q):
         pin.framesForwardKinematics(model, data, qi)

@@ -5,8 +5,8 @@ A plan is knots ``(t_k, q_k, q̇_k)``, ``k = 0…N``, and torques ``u_k`` held o
 velocity is its interval's mean velocity, a backward difference, not the velocity at the knot).
 The reference is therefore the C² cubic spline through the knots' *positions*, clamped to the
 plan's velocities at both ends: at rest at the start, the planned strike velocity at ``t_N``
-(`JointReference.state`). The cubic Hermite through the knots' positions *and* velocities
-(`hermite_joint_path`) reads the interval means as knot velocities; its acceleration then jumps
+(`JointReference.state`, `joint_spline`). A cubic Hermite through the knots' positions *and*
+velocities would read the interval means as knot velocities; its acceleration then jumps
 at every knot, and on a 40-knot UR5 hammer swing (knots every 15.5 ms) an inverse-dynamics
 feed-forward along it rang the grasp spring by ±100 N before contact and missed the strike point
 by 4 mm; along the spline the same controller misses it by 0.06 mm.
@@ -32,30 +32,15 @@ from scipy.interpolate import CubicSpline
 
 from toolphys.errors import SimulationError
 
-__all__ = ["JointReference", "hermite_joint_path"]
+__all__ = ["JointReference", "joint_spline"]
 
 
-def hermite_joint_path(t_knots, q, qdot, t) -> tuple[np.ndarray, np.ndarray]:
-    """Cubic Hermite interpolation of joint knots: ``q(t)`` and ``q̇(t)`` (rad, rad/s).
-
-    On ``[t_k, t_{k+1}]`` with ``h = t_{k+1} − t_k`` and ``s = (t − t_k)/h``::
-
-        q(t) = h00 q_k + h10 h q̇_k + h01 q_{k+1} + h11 h q̇_{k+1}
-        h00 = 2s³ − 3s² + 1,  h10 = s³ − 2s² + s,  h01 = −2s³ + 3s²,  h11 = s³ − s²
-
-    so the path passes every knot with the knot's velocity. ``t`` is clipped to the knots' span.
-    """
-    t_knots = np.asarray(t_knots, float)
-    q, qdot = np.asarray(q, float), np.asarray(qdot, float)
-    t = np.clip(np.asarray(t, float), t_knots[0], t_knots[-1])
-    k = np.clip(np.searchsorted(t_knots, t, side="right") - 1, 0, len(t_knots) - 2)
-    h = (t_knots[k + 1] - t_knots[k])[:, None]
-    s = ((t - t_knots[k])[:, None]) / h
-    h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
-    pos = h00 * q[k] + h10 * h * qdot[k] + h01 * q[k + 1] + h11 * h * qdot[k + 1]
-    d00, d10, d01, d11 = 6 * s**2 - 6 * s, 3 * s**2 - 4 * s + 1, -6 * s**2 + 6 * s, 3 * s**2 - 2 * s
-    vel = (d00 * q[k] + d01 * q[k + 1]) / h + d10 * qdot[k] + d11 * qdot[k + 1]
-    return pos, vel
+def joint_spline(t_knots, q, qdot) -> CubicSpline:
+    """The C² cubic spline through the knots' positions ``q`` (rad) at ``t_knots`` (s), clamped
+    to the first and last knot's velocities ``qdot[0]``, ``qdot[-1]`` (rad/s): the reference of
+    the module docstring. Call it at ``t`` for ``q(t)``, with ``nu=1`` or ``2`` for its rates."""
+    qdot = np.asarray(qdot, float)
+    return CubicSpline(np.asarray(t_knots, float), np.asarray(q, float), axis=0, bc_type=((1, qdot[0]), (1, qdot[-1])))
 
 
 class JointReference:
@@ -86,7 +71,7 @@ class JointReference:
                 f"joint reference: with {n_knots} knots, q and qdot must be ({n_knots}, n), u ({n_knots - 1}, n) and "
                 f"hold_torque (n,); got {self.q.shape}, {self.qdot.shape}, {self.u.shape}, {self.hold_torque.shape}"
             )
-        self._spline = CubicSpline(self.t, self.q, axis=0, bc_type=((1, self.qdot[0]), (1, self.qdot[-1])))
+        self._spline = joint_spline(self.t, self.q, self.qdot)
 
     @property
     def feedforward(self) -> str:
