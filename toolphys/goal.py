@@ -22,6 +22,10 @@ mass behind it (:meth:`GoalSpec.speed_at`)::
 so a grasp with less mass behind the contact must strike faster. ``tolerance`` is the relative
 spread within which the delivered quantity meets the goal (from the mixture's conditional spread
 when the goal is learned; ``0``: exactly); the planner aims at ``value`` itself.
+
+``max_part_area`` (m², optional) bounds the striking part: a pressure needs the force through a
+small enough area, so the planner rules out a part whose patch (``Part.area``) is larger
+("kinetic energy ≥ E* along −z through a part of area ≤ A").
 """
 
 from __future__ import annotations
@@ -67,6 +71,7 @@ class GoalSpec:
     quantity: str = "action.velocity"
     value: float | None = None
     tolerance: float = 0.0
+    max_part_area: float | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "contact_point", _vector3(self.contact_point, "contact_point", "GoalSpec"))
@@ -94,6 +99,11 @@ class GoalSpec:
         if not (math.isfinite(float(self.tolerance)) and float(self.tolerance) >= 0.0):
             raise PlanningError(f"GoalSpec: tolerance must be a relative spread ≥ 0, got {self.tolerance!r}")
         object.__setattr__(self, "tolerance", float(self.tolerance))
+        if self.max_part_area is not None:
+            area = float(self.max_part_area)
+            if not (math.isfinite(area) and area > 0.0):
+                raise PlanningError(f"GoalSpec: max_part_area must be a positive area (m²) or None, got {self.max_part_area!r}")
+            object.__setattr__(self, "max_part_area", area)
 
     @property
     def unit(self) -> str:
@@ -150,6 +160,7 @@ class GoalSpec:
             "quantity": self.quantity,
             "value": self.value,
             "tolerance": self.tolerance,
+            "max_part_area": self.max_part_area,
             "meta": self.meta,
         }
 
@@ -170,6 +181,7 @@ class GoalSpec:
             quantity=data.get("quantity", "action.velocity"),
             value=data.get("value"),
             tolerance=data.get("tolerance", 0.0),
+            max_part_area=data.get("max_part_area"),
         )
 
     def save(self, path) -> Path:

@@ -127,3 +127,17 @@ def test_a_goal_quantity_the_prg_does_not_reach_is_refused_with_what_it_reaches(
         sampler.sample(6.0, quantity="simulation.stress")
     velocity = sampler.sample(6.0, n=3, seed=0, quantity="action.velocity")
     assert all(g.quantity == "action.velocity" and g.value == pytest.approx(g.speed) for g in velocity)
+
+
+def test_a_prg_that_reaches_the_part_area_bounds_the_striking_part():
+    rng = np.random.default_rng(6)
+    area, speed = rng.uniform(1e-4, 9e-4, 300), rng.uniform(1.0, 4.0, 300)
+    pressure = 50.0 * speed / area * (1 + 0.01 * rng.standard_normal(300))
+    frame = pl.DataFrame({"action.part_area": area, "action.velocity.z": -speed, "simulation.contact_pressure": pressure,
+                          "effect.pieces": pressure / 1e5})
+    prg = PRG("effect.pieces", edges=[Edge("simulation.contact_pressure", "effect.pieces", 1, 1),
+                                      Edge("action.part_area", "simulation.contact_pressure", 0.5, 0.5),
+                                      Edge("action.velocity.z", "simulation.contact_pressure", 0.5, 0.5)])
+    goals = GoalSampler(frame, prg, seed=0).sample(4.0, n=20, seed=0)
+    for g in goals:
+        assert g.max_part_area == pytest.approx(abs(g.meta["sampled"]["action.part_area"]))

@@ -2,6 +2,7 @@
 effective mass, checked against pinocchio (the mass) and a pinocchio rollout of the planned
 torques (what the strike delivers)."""
 
+import dataclasses
 import math
 
 import numpy as np
@@ -56,11 +57,12 @@ def test_the_speed_law_delivers_the_goal_at_any_mass():
 
 
 def test_goals_round_trip_and_the_old_form_still_loads(tmp_path):
-    goal = GoalSpec([0.1, 0.0, 0.2], [0.0, 0.0, -1.0], 0.1, quantity="action.momentum", value=1.4, tolerance=0.2)
+    goal = GoalSpec([0.1, 0.0, 0.2], [0.0, 0.0, -1.0], 0.1, quantity="action.momentum", value=1.4, tolerance=0.2,
+                    max_part_area=4e-4)
     back = GoalSpec.load(goal.save(tmp_path / "goal.json"))
     assert back.to_dict() == goal.to_dict()
     old = GoalSpec.from_dict({"contact_point": [0, 0, 0], "v_tool": [0, 0, -2.5], "d_tool": 0.0})
-    assert (old.quantity, old.value, old.tolerance) == ("action.velocity", 2.5, 0.0)
+    assert (old.quantity, old.value, old.tolerance, old.max_part_area) == ("action.velocity", 2.5, 0.0, None)
 
 
 def test_a_goal_on_a_quantity_the_planner_cannot_express_is_refused():
@@ -120,3 +122,16 @@ def test_ik_needs_the_payload_for_an_energy_goal(planner, ur5, hammer):
     vkc = build_vkc(ur5, hammer, "handle_side", "face", np.pi / 2)
     with pytest.raises(PlanningError, match="payload"):
         planner.ik.solve(functional_values(vkc), vkc.box_values(), _energy_goal(ur5))
+
+
+def test_a_striking_part_larger_than_the_goal_allows_is_ruled_out(planner, ur5, hammer):
+    """A pressure through a small enough area: a part whose patch exceeds ``max_part_area`` is not
+    planned; the same goal with room for it is."""
+    face_area = hammer.part("face").area
+    tight = dataclasses.replace(_energy_goal(ur5), max_part_area=0.5 * face_area)
+    ruled_out = planner.solve(hammer, "handle_side", "face", tight, grasp_roll=np.pi / 2)
+    assert ruled_out.status.startswith("invalid: the striking part's area") and "above the goal's" in ruled_out.status
+    roomy = dataclasses.replace(tight, max_part_area=2.0 * face_area)
+    assert planner.solve(hammer, "handle_side", "face", roomy, grasp_roll=np.pi / 2).ok
+    with pytest.raises(PlanningError, match="max_part_area must be a positive area"):
+        dataclasses.replace(tight, max_part_area=-1.0)

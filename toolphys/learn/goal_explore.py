@@ -14,8 +14,8 @@ With the effect ``E``, the PRG's Simulation variables ``S`` and Action variables
 The exported goal is the mean of the sampled goals: ``v_tool = mean(v_tool_i)`` (m/s),
 ``d_tool = mean(d_tool_i)`` (rad), with their standard deviations in ``meta``, and on the
 quantity they share (`toolphys.goal`) ``value = mean(value_i)`` (for a velocity goal the speed
-of the mean velocity) with ``tolerance = std / mean`` of the values, as the learn job and the
-pipeline write it.
+of the mean velocity) with ``tolerance = std / mean`` of the values, and the mean
+``max_part_area`` of those that bound it, as the learn job and the pipeline write it.
 """
 
 from __future__ import annotations
@@ -110,6 +110,7 @@ def mean_goal(goals: Sequence[GoalSpec], effect: float, *, target: str = "effect
     d = np.array([g.d_tool for g in goals], dtype=float)
     values = np.array([g.value for g in goals], dtype=float)
     quantity = quantities.pop()
+    areas = [g.max_part_area for g in goals if g.max_part_area is not None]
     return GoalSpec(
         contact_point=contact_point,
         v_tool=v.mean(axis=0),
@@ -119,6 +120,7 @@ def mean_goal(goals: Sequence[GoalSpec], effect: float, *, target: str = "effect
         quantity=quantity,
         value=None if quantity == "action.velocity" else float(values.mean()),
         tolerance=float(values.std() / values.mean()),
+        max_part_area=float(np.mean(areas)) if areas else None,
     )
 
 

@@ -21,6 +21,8 @@ name, any ``:feature`` suffix ignored):
   relative spread ``std / |mean|`` of the quantity over the ``n`` draws of one call (0 for a
   single draw): the conditional spread of the mixture given the desired effect. When the PRG
   reaches none of them, the goal is on the velocity as above.
+* ``max_part_area``: the draw's ``action.part_area`` (m²) when the PRG reaches it: the effect
+  came through parts no larger; None otherwise.
 """
 
 from __future__ import annotations
@@ -42,6 +44,7 @@ __all__ = ["GoalSampler"]
 _SPEED = "action.velocity"
 _COMPONENTS = ("action.velocity.x", "action.velocity.y", "action.velocity.z")
 _ORIENTATION = "action.orientation"
+_PART_AREA = "action.part_area"
 #: the quantities a learned goal is put on, first reached first
 _QUANTITY_ORDER = ("action.kinetic_energy", "action.momentum", "action.velocity")
 
@@ -167,6 +170,7 @@ class GoalSampler:
                     quantity=quantity,
                     value=float(value),
                     tolerance=tolerance,
+                    max_part_area=abs(float(draw[learned[_PART_AREA]])) if _PART_AREA in learned else None,
                 )
             )
         return goals

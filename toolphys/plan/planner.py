@@ -3,7 +3,8 @@ problems of one robot so that many strategies and goals reuse them.
 
 Flow of one solve:
 
-1. build the `VKC` (an unknown part gives a strategy with status ``invalid: …``);
+1. build the `VKC` (an unknown part, or a striking part larger than the goal's
+   ``max_part_area``, gives a strategy with status ``invalid: …``);
 2. the paper's IK step: ``q_g`` and ``q̇_g`` (`toolphys.plan.ik.GoalIK`);
 3. ``goal_mode="two_step"``: the OCP with ``q_N = q_g``, ``v_N = q̇_g``;
    ``goal_mode="in_ocp"``: the OCP with the goal as terminal constraints, warm-started from the
@@ -119,6 +120,10 @@ class Planner:
         except ToolphysError as exc:
             return self._strategy(tool, names, grasp_roll, goal_mode, goal, f"invalid: {exc}", None, None, {})
         names = (vkc.affordance.name, vkc.functional.name)
+        if goal.max_part_area is not None and vkc.functional.area > goal.max_part_area:
+            return self._strategy(tool, names, grasp_roll, goal_mode, goal,
+                                  f"invalid: the striking part's area {vkc.functional.area:.3g} m² is above the goal's "
+                                  f"{goal.max_part_area:.3g} m²", None, vkc, {})
         payload, fvals, box = vkc.payload_values(), functional_values(vkc), vkc.box_values()
         ik = self.ik.solve(fvals, box, goal, n_seeds=self.ik_seeds, seed=seed, payload=payload)
         if not ik.success and (goal_mode == "two_step" or ik.message.startswith("unreachable")):
