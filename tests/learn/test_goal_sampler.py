@@ -141,3 +141,14 @@ def test_a_prg_that_reaches_the_part_area_bounds_the_striking_part():
     goals = GoalSampler(frame, prg, seed=0).sample(4.0, n=20, seed=0)
     for g in goals:
         assert g.max_part_area == pytest.approx(abs(g.meta["sampled"]["action.part_area"]))
+
+
+def test_action_variables_no_goal_uses_stay_out_of_the_mixture(energy_sampler):
+    _, frame = energy_sampler
+    frame = frame.with_columns((pl.col("action.velocity.z") * 3.0).alias("action.acceleration.z"))
+    prg = PRG("effect.pieces", edges=[Edge("simulation.contact_force", "effect.pieces", 1, 1),
+                                      Edge("action.kinetic_energy", "simulation.contact_force", 0.7, 0.7),
+                                      Edge("action.acceleration.z", "simulation.contact_force", 0.3, 0.3)])
+    sampler = GoalSampler(frame, prg, seed=0)
+    assert sampler.action == ("action.kinetic_energy",) and sampler.unused_action == ("action.acceleration.z",)
+    assert sampler.action_mixture.means.shape[1] == 2  # (simulation.contact_force, action.kinetic_energy)

@@ -1,9 +1,15 @@
 """`GoalSampler`: from a desired effect down the PRG to a goal for the planner (paper §III-D).
 
 The PRG's path gives consecutive sets of variables: the effect ``E``, the Simulation variables
-``S`` its law uses, and the Action variables ``A`` their laws use. One Gaussian mixture is fitted
-on ``(E, S)`` and one on ``(S, A)`` (EM, components by BIC, :mod:`toolphys.learn.gmm`). Sampling
-draws ``s ~ p(S | E = e*)`` and then, per draw, ``a ~ p(A | S = s)``, both in closed form.
+``S`` its law uses, and the Action variables its laws use, of which ``A`` are those a goal is
+made of (below: the velocity, its components, the orientation, the kinetic energy, the momentum,
+the part area; all of the path's when it reaches none of them; the others are
+``GoalSampler.unused_action``). One Gaussian mixture is fitted on ``(E, S)`` and one on
+``(S, A)`` (EM, components by BIC, :mod:`toolphys.learn.gmm`). Sampling draws
+``s ~ p(S | E = e*)`` and then, per draw, ``a ~ p(A | S = s)``, both in closed form. Leaving the
+Action variables no goal uses out of the mixture changes nothing a goal reads (a mixture's
+marginal is the mixture over the kept variables) and keeps its dimension within what the trials
+can fit.
 
 The Action draws become a :class:`~toolphys.goal.GoalSpec` (variables matched by their dotted
 name, any ``:feature`` suffix ignored):
@@ -47,6 +53,8 @@ _ORIENTATION = "action.orientation"
 _PART_AREA = "action.part_area"
 #: the quantities a learned goal is put on, first reached first
 _QUANTITY_ORDER = ("action.kinetic_energy", "action.momentum", "action.velocity")
+#: the Action variables a goal is made of (module doc)
+_GOAL_VARIABLES = frozenset((*_COMPONENTS, _SPEED, _ORIENTATION, *_QUANTITY_ORDER, _PART_AREA))
 
 
 def _by_base(names: Sequence[str]) -> dict[str, str]:
@@ -75,7 +83,10 @@ class GoalSampler:
         self.prg = prg
         self.effect = prg.target
         self.simulation = path[1]
-        self.action = path[2] if len(path) > 2 else ()
+        reached = path[2] if len(path) > 2 else ()
+        used = tuple(v for v in reached if split_name(v)[0] in _GOAL_VARIABLES)
+        self.action = used or reached
+        self.unused_action = tuple(v for v in reached if v not in self.action)
         if not isinstance(dataset, pl.DataFrame):
             raise LearnError(f"dataset must be a polars DataFrame (one row per trial), got {type(dataset).__name__}")
         if "status" in dataset.columns and dataset["status"].dtype == pl.String:
