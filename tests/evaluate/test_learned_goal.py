@@ -69,3 +69,26 @@ def test_the_ablation_plans_for_the_fixed_goal():
     assert cut.v_tool.tolist() == [0.0, 0.0, -1.0]
     with pytest.raises(ConfigError, match="tasks with one: walnut, carrot"):
         learned_goal("mug")
+
+
+def test_the_best_strategy_is_planned_for_each_effect_the_prg_can_aim_for():
+    """A cracked and a smashed walnut: two goals from one PRG, each with its own best strategy,
+    striking at the speed its energy asks of the mass behind the face."""
+    import dataclasses
+    import math
+
+    from toolphys.evaluate.experiments.effect_choice import effect_choice, effect_choice_lines
+    from toolphys.evaluate.experiments.settings import ExperimentSize
+
+    learned = learned_goal("walnut", dataset=_planted_strikes())
+    size = dataclasses.replace(ExperimentSize.quick(), max_parts=2, rolls=(0.0, 0.5 * math.pi), robots=("ur5",),
+                               compile=False, knots=12)
+    result = effect_choice(learned, size)
+    table = result.table
+    assert table["effect"].to_list() == ["cracked", "smashed"]
+    assert table["value"].to_list() == [learned.goal.value, learned.alternatives["smashed"][0].value]
+    valid = table.filter(pl.col("status") == "ok")
+    for row in valid.iter_rows(named=True):
+        assert row["strike_speed"] == pytest.approx(math.sqrt(2.0 * row["value"] / row["effective_mass"]), rel=1e-4)
+    assert "## The desired effect is a choice" in effect_choice_lines(result)
+    assert effect_choice(fixed_goal("walnut", "none"), size) is None and effect_choice_lines(None) == []

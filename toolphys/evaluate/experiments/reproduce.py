@@ -109,6 +109,24 @@ def _learned_goals(out: Path, size: ExperimentSize, seed: int, log) -> dict:
     return goals
 
 
+def _effect_choice(out: Path, size: ExperimentSize, learned, seed: int, batches: dict, progress: bool, log) -> list[str]:
+    """The report's lines of `toolphys.evaluate.experiments.effect_choice` (cached as
+    ``effect_choice.pkl``; none without a learned walnut goal)."""
+    from toolphys.batch import write_atomic
+    from toolphys.evaluate.experiments.effect_choice import effect_choice, effect_choice_lines
+
+    cache = out / "effect_choice.pkl"
+    if cache.is_file():
+        return effect_choice_lines(pickle.loads(cache.read_bytes()))
+    t = time.perf_counter()
+    result = effect_choice(learned, size, out=out / "effect_choice", seed=seed, progress=progress, **batches)
+    if result is not None:
+        record_timing(out, "effect_choice", time.perf_counter() - t, accumulate=False)
+        write_atomic(cache, pickle.dumps(result))
+        log(f"[+] effect choice: the best strategy for each effect the walnut PRG can aim for, in {time.perf_counter() - t:.1f} s")
+    return effect_choice_lines(result)
+
+
 def reproduce(out, size: ExperimentSize | None = None, *, executor: str = "local", workers: int | None = None,
               address: str | None = None, seed: int = 0, goals: dict | None = None, progress: bool = True,
               log=print, ablation: bool = False) -> Reproduction:
@@ -177,13 +195,13 @@ def reproduce(out, size: ExperimentSize | None = None, *, executor: str = "local
             write_atomic(cache, pickle.dumps(_strip(results[key])))
             log(f"[{i}/5] {key}: done in {elapsed:.1f} s")
         figures[key] = draw[key](results[key], out / f"{key}.png")
-    appendix = None
+    appendix = _effect_choice(out, size, learned["walnut"], seed, batches, progress, log)
     if ablation and size.goal == "learned":
         from toolphys.evaluate.goal_ablation import ablation_section
 
         fixed = reproduce(out / "ablation", dataclasses.replace(size, goal="default"), executor=executor,
                           workers=workers, address=address, seed=seed, progress=progress, log=log)
-        appendix = ablation_section(results, fixed.results)
+        appendix += ablation_section(results, fixed.results)
     duration = time.perf_counter() - start
     timings = stored_timings(out)
     report = write_report(out, results, figures=figures, duration=duration, timings=timings, size=size,
