@@ -152,3 +152,15 @@ def test_action_variables_no_goal_uses_stay_out_of_the_mixture(energy_sampler):
     sampler = GoalSampler(frame, prg, seed=0)
     assert sampler.action == ("action.kinetic_energy",) and sampler.unused_action == ("action.acceleration.z",)
     assert sampler.action_mixture.means.shape[1] == 2  # (simulation.contact_force, action.kinetic_energy)
+
+
+def test_a_velocity_goal_drawn_with_its_components_and_its_speed_asks_for_the_speed_of_its_velocity():
+    rng = np.random.default_rng(8)
+    v = rng.uniform(1.0, 4.0, 300)
+    frame = pl.DataFrame({"action.velocity": v, "action.velocity.z": -v, "simulation.contact_force": 40 * v**2,
+                          "effect.pieces": 0.1 * v**2})
+    prg = PRG("effect.pieces", edges=[Edge("simulation.contact_force", "effect.pieces", 1, 1),
+                                      Edge("action.velocity", "simulation.contact_force", 0.5, 0.5),
+                                      Edge("action.velocity.z", "simulation.contact_force", 0.5, 0.5)])
+    for goal in GoalSampler(frame, prg, seed=0).sample(1.0, n=10, seed=0):
+        assert goal.quantity == "action.velocity" and goal.value == pytest.approx(np.linalg.norm(goal.v_tool))

@@ -164,10 +164,10 @@ class GoalSampler:
         draws = self.sample_variables(effect, n, seed)
         learned = _by_base(self.action)
         velocities = [self._velocity(draw) for draw in draws.iter_rows(named=True)]
-        if quantity in learned:
-            values = np.abs(draws[learned[quantity]].to_numpy())
-        else:
+        if quantity == "action.velocity":  # the speed of v_tool, whichever velocity variables were drawn
             values = np.linalg.norm(velocities, axis=1)
+        else:
+            values = np.abs(draws[learned[quantity]].to_numpy())
         tolerance = float(np.std(values) / abs(np.mean(values))) if len(values) > 1 else 0.0
         goals = []
         for draw, v_tool, value in zip(draws.iter_rows(named=True), velocities, values, strict=True):
