@@ -41,6 +41,7 @@ def _results(rng):
     tools_table = pl.DataFrame({"robot": ["ur5"] * 2, "tool": ["rock", "hammer"], "affordance": ["p1", "p2"],
                                 "functional": ["p2", "p6"], "grasp_roll": [r(), r()], "status": ["ok", "ok"],
                                 "C_u": [r(), r()], "C_qdot": [r(), r()], "T": [r(), r()], "total": [r(), r()],
+                                "effective_mass": [r(), r()], "strike_speed": [r(), r()], "delivered": [r(), r()],
                                 "valid": [int(rng.integers(1, 50)), int(rng.integers(1, 50))],
                                 "searched": [int(rng.integers(50, 99)), int(rng.integers(50, 99))], "rank": [0, 1]})
     tools = UnconventionalTools(table=tools_table, searches={}, goals={})

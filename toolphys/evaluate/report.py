@@ -162,7 +162,7 @@ def _tools(r) -> list[str]:
 def _carrot(r) -> list[str]:
     cols = ["robot", "variant", "tool", "picture", "grasp", "strike", "status", "total", "d_tool", "blade_angle",
             "aligned", "part_area", "median_part_area"]
-    return [f"Cut planned for {r.asked}; angles in rad, areas in m².", "",
+    return [f"Cut planned for {r.asked(_cell)}; angles in rad, areas in m².", "",
             markdown_table(_with_parts(r.table), cols)]
 
 

@@ -54,13 +54,12 @@ class CarrotCutting:
     speed: float
     goals: dict = field(default_factory=dict)
 
-    @property
-    def asked(self) -> str:
-        """What the cut was planned for, in words."""
+    def asked(self, number=lambda value: f"{value:.3g}") -> str:
+        """What the cut was planned for, in words, its number written by ``number``."""
         goal = next(iter(self.goals.values()), None)
         if goal is None or goal.quantity == "action.velocity":
-            return f"{self.speed:g} m/s" if goal is None else f"{goal.speed:.3g} m/s"
-        return f"{goal.quantity} = {goal.value:.3g} {goal.unit}"
+            return f"{number(self.speed if goal is None else goal.speed)} m/s"
+        return f"{goal.quantity} = {number(goal.value)} {goal.unit}"
 
 
 def contact_angles(strategy) -> tuple[float, float]:
@@ -172,5 +171,5 @@ def draw_carrot_cutting(result: CarrotCutting, path) -> Path:
     twin.plot(x, np.degrees(table["d_tool"].to_numpy()), "k^", mfc="none", label="normal–velocity angle (°)")
     twin.set_ylabel("angle at contact (°)")
     twin.legend(fontsize=7, loc="upper left")
-    ax.set_title(f"cutting the carrot for {result.asked}")
+    ax.set_title(f"cutting the carrot for {result.asked()}")
     return save_figure(fig, path)
