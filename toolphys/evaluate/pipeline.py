@@ -34,8 +34,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-__all__ = ["PipelineSettings", "PipelineResult", "run_pipeline", "learn_goal", "status_goal", "task_with_target",
-           "simulate_demonstrations"]
+__all__ = ["PipelineSettings", "PipelineResult", "run_pipeline", "learn_goal", "status_goal", "task_with_target"]
 
 
 @dataclass(frozen=True)
@@ -96,25 +95,6 @@ def task_with_target(task: str, target: str, out: Path) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(text)
     return path.resolve()
-
-
-def simulate_demonstrations(out: Path, *, target: str, steps: int, demos: int, seed: int, executor: str = "local",
-                            workers=None, address=None, progress: bool = True):
-    """Step 1: the first ``demos`` shipped walnut demonstrations simulated on the ``target`` mesh
-    for ``steps`` steps into ``out/dataset`` (resumable, `toolphys.batch.run_batch`).
-
-    Returns ``(frame, batch, dataset file, number of specs)``.
-    """
-    from toolphys.batch import run_batch
-    from toolphys.evaluate.dataset import dataset_specs, dataset_trial, load_dataset, write_dataset
-
-    task_path = task_with_target("walnut", target, out)
-    specs = dataset_specs(task_path, seed=seed, steps=steps)[:demos]
-    data_dir = Path(out) / "dataset"
-    batch = run_batch(dataset_trial(data_dir), specs, data_dir, executor=executor, workers=workers, address=address,
-                      progress=progress, description="simulate demonstrations")
-    written = write_dataset(data_dir)
-    return load_dataset(data_dir, lazy=False), batch, written, len(specs)
 
 
 def learn_goal(frame, *, contact_point, samples: int, seed: int, max_time: float,
@@ -178,7 +158,9 @@ def run_pipeline(out, settings: PipelineSettings | None = None, *, executor: str
     recordings : folder of the rerun recordings (default ``recordings/<out name>/``).
     """
     from toolphys.assets import load_robot, load_target, load_tool
+    from toolphys.batch import run_batch
     from toolphys.errors import ToolphysError
+    from toolphys.evaluate.dataset import dataset_specs, dataset_trial, load_dataset, write_dataset
     from toolphys.evaluate.execution import execute
     from toolphys.evaluate.experiments.settings import candidate_parts, strike_goal
     from toolphys.plan import build_vkc, search
@@ -194,12 +176,14 @@ def run_pipeline(out, settings: PipelineSettings | None = None, *, executor: str
 
     # 1. simulate demonstrations
     task_path = task_with_target("walnut", settings.target, out)
-    frame, batch, written, n_specs = simulate_demonstrations(
-        out, target=settings.target, steps=settings.steps, demos=settings.demos, seed=settings.seed, executor=executor,
-        workers=workers, address=address, progress=progress)
-    files["dataset"] = str(written)
+    specs = dataset_specs(task_path, seed=settings.seed, steps=settings.steps)[: settings.demos]
+    data_dir = out / "dataset"
+    batch = run_batch(dataset_trial(data_dir), specs, data_dir, executor=executor, workers=workers, address=address,
+                      progress=progress, description="simulate demonstrations")
+    files["dataset"] = str(write_dataset(data_dir))
+    frame = load_dataset(data_dir, lazy=False)
     timings["simulate"] = time.perf_counter() - start
-    log(f"[1/4] simulated {batch.ok} of {n_specs} demonstrations ({len(batch.failures)} failed) "
+    log(f"[1/4] simulated {batch.ok} of {len(specs)} demonstrations ({len(batch.failures)} failed) "
         f"on {settings.target}, {settings.steps} steps: {files['dataset']}")
 
     # 2. learn the PRG and the goal
@@ -264,7 +248,7 @@ def run_pipeline(out, settings: PipelineSettings | None = None, *, executor: str
 
     summary = {
         "settings": {k: (list(v) if isinstance(v, tuple) else v) for k, v in vars(settings).items()},
-        "trials": {"simulated": batch.ok, "failed": len(batch.failures), "total": n_specs,
+        "trials": {"simulated": batch.ok, "failed": len(batch.failures), "total": len(specs),
                    "skipped": batch.skipped},
         "goal": goal.to_dict(), "goal_source": goal_source, "learned": learned,
         "plans": {"searched": len(found.strategies), "valid": valid, "best": best.row()},

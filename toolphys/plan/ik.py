@@ -78,7 +78,6 @@ class IKResult:
     message: str
     position_error: float
     angle_error: float
-    effective_mass: float = float("nan")
 
 
 class GoalIK:
@@ -168,25 +167,25 @@ class GoalIK:
             if pos_err > 1e-5 or ang_err > 1e-4:
                 continue
             J = np.array(self.chain.functional_jacobian(q, functional))
-            mass = self.effective_mass(q, functional, payload, v_hat) if payload is not None else float("nan")
+            v_tool = goal.v_tool if goal.quantity == "action.velocity" else \
+                goal.velocity_at(self.effective_mass(q, functional, payload, v_hat))
             try:
-                qdot = goal_velocity(J, goal.v_tool if goal.quantity == "action.velocity" else goal.velocity_at(mass))
+                qdot = goal_velocity(J, v_tool)
             except PlanningError:
                 continue
             ratio = float(np.max(np.abs(qdot) / robot.v_max))
-            candidates.append((ratio > 1.0, float(sol["f"]), q, qdot, pos_err, ang_err, ratio, mass))
+            candidates.append((ratio > 1.0, float(sol["f"]), q, qdot, pos_err, ang_err, ratio))
             if i == 0 and ratio <= 1.0 and not exhaustive:
                 break
         if not candidates:
             return IKResult(ref.copy(), np.zeros_like(ref), False,
                             f"unreachable: no IK solution places the functional part at {goal.contact_point.tolist()} "
                             f"with angle {goal.d_tool:.3f} rad to v_tool ({n_seeds} seeds)", np.inf, np.inf)
-        too_fast, _, q, qdot, pos_err, ang_err, ratio, mass = min(candidates, key=lambda c: (c[0], c[1]))
+        too_fast, _, q, qdot, pos_err, ang_err, ratio = min(candidates, key=lambda c: (c[0], c[1]))
         if too_fast:
             return IKResult(q, qdot, False,
-                            f"velocity limit: the goal joint velocity needs {ratio:.2f}× the joint speed limit", pos_err,
-                            ang_err, mass)
-        return IKResult(q, qdot, True, "ok", pos_err, ang_err, mass)
+                            f"velocity limit: the goal joint velocity needs {ratio:.2f}× the joint speed limit", pos_err, ang_err)
+        return IKResult(q, qdot, True, "ok", pos_err, ang_err)
 
     def effective_mass(self, q, functional, payload, direction) -> float:
         """The chain's effective mass (kg) at the functional frame along ``direction`` at ``q``,

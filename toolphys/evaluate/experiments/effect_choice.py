@@ -5,7 +5,9 @@ the walnut PRG can aim for, a cracked walnut and a smashed one, side by side.
 parts and rolls of ``size``) for the first robot of ``size.robots`` once per goal of ``learned``
 (`toolphys.evaluate.experiments.learned_goal.LearnedGoal`: its goal and its alternatives) and
 keeps the cheapest valid one of each: its parts, roll, cost, the effective mass behind the
-striking part and the speed it strikes at. With no learned goal there is no choice to show.
+striking part and the speed it strikes at. A search already made for one of the goals (Fig. 6a's
+for the desired status) is passed in ``searches`` and not run again. With no learned goal there
+is no choice to show.
 """
 
 from __future__ import annotations
@@ -34,8 +36,11 @@ class EffectChoice:
 
 def effect_choice(learned, size: ExperimentSize | None = None, *, out=None, executor: str = "serial",
                   workers: int | None = None, address: str | None = None, seed: int = 0,
-                  progress: bool = False) -> EffectChoice | None:
-    """The best hammer strategy per desired effect (module docstring); None without a learned goal."""
+                  progress: bool = False, searches: dict | None = None) -> EffectChoice | None:
+    """The best hammer strategy per desired effect (module docstring); None without a learned goal.
+
+    ``searches``: ``{status: SearchResult}`` of this robot's hammer for those goals, already made.
+    """
     import polars as pl
 
     from toolphys.assets import load_robot, load_target, load_tool
@@ -53,9 +58,10 @@ def effect_choice(learned, size: ExperimentSize | None = None, *, out=None, exec
     rows = []
     for name, task_goal in goals.items():
         goal = strike_goal(robot, walnut, learned=task_goal, meta={"source": learned.source})
-        found = search(robot, hammer, goal, out=batch_subfolder(out, f"search-{name}"), executor=executor,
-                       workers=workers, address=address, affordances=parts, functionals=parts, rolls=size.rolls,
-                       knots=size.knots, seed=seed, compile=size.compile, progress=progress)
+        found = (searches or {}).get(name) or search(
+            robot, hammer, goal, out=batch_subfolder(out, f"search-{name}"), executor=executor, workers=workers,
+            address=address, affordances=parts, functionals=parts, rolls=size.rolls, knots=size.knots, seed=seed,
+            compile=size.compile, progress=progress)
         best = found.strategies[0].row()
         rows.append({"effect": name, "quantity": goal.quantity, "value": goal.value, "unit": goal.unit,
                      **{k: best[k] for k in ("affordance", "functional", "grasp_roll", "status", "total",

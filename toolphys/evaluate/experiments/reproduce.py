@@ -109,17 +109,22 @@ def _learned_goals(out: Path, size: ExperimentSize, seed: int, log) -> dict:
     return goals
 
 
-def _effect_choice(out: Path, size: ExperimentSize, learned, seed: int, batches: dict, progress: bool, log) -> list[str]:
+def _effect_choice(out: Path, size: ExperimentSize, learned, searches: dict, seed: int, batches: dict, progress: bool,
+                   log) -> list[str]:
     """The report's lines of `toolphys.evaluate.experiments.effect_choice` (cached as
-    ``effect_choice.pkl``; none without a learned walnut goal)."""
+    ``effect_choice.pkl``; none without a learned walnut goal); ``searches``: Fig. 6a's, by robot,
+    made for the desired status's goal."""
     from toolphys.batch import write_atomic
     from toolphys.evaluate.experiments.effect_choice import effect_choice, effect_choice_lines
+    from toolphys.evaluate.experiments.learned_goal import LEARNED_TASKS
 
     cache = out / "effect_choice.pkl"
     if cache.is_file():
         return effect_choice_lines(pickle.loads(cache.read_bytes()))
     t = time.perf_counter()
-    result = effect_choice(learned, size, out=out / "effect_choice", seed=seed, progress=progress, **batches)
+    done = {LEARNED_TASKS["walnut"][1]: searches[size.robots[0]]} if size.robots[0] in searches else {}
+    result = effect_choice(learned, size, out=out / "effect_choice", seed=seed, progress=progress, searches=done,
+                           **batches)
     if result is not None:
         record_timing(out, "effect_choice", time.perf_counter() - t, accumulate=False)
         write_atomic(cache, pickle.dumps(result))
@@ -195,7 +200,8 @@ def reproduce(out, size: ExperimentSize | None = None, *, executor: str = "local
             write_atomic(cache, pickle.dumps(_strip(results[key])))
             log(f"[{i}/5] {key}: done in {elapsed:.1f} s")
         figures[key] = draw[key](results[key], out / f"{key}.png")
-    appendix = _effect_choice(out, size, learned["walnut"], seed, batches, progress, log)
+    appendix = _effect_choice(out, size, learned["walnut"], getattr(results["mimic_vs_best"], "searches", {}), seed,
+                              batches, progress, log)
     if ablation and size.goal == "learned":
         from toolphys.evaluate.goal_ablation import ablation_section
 
