@@ -1,4 +1,4 @@
-"""IPOPT solvers whose NLP functions are compiled C, cached on disk.
+"""NLP solvers (IPOPT, Fatrop) whose NLP functions are compiled C, cached on disk.
 
 CasADi evaluates SX functions in a virtual machine at ~10 ns per instruction; the exact Hessian
 of the Lagrangian of a 40-knot tool-use OCP has over a million instructions, so interpreting it
@@ -9,7 +9,7 @@ gcc compiles in tens of seconds, once.
 
 `compiled_nlpsol` generates the C code of the solver's functions (``nlp_f``, ``nlp_g``,
 ``nlp_grad_f``, ``nlp_jac_g``, ``nlp_hess_l``), compiles it with ``gcc -O1 -shared`` into the
-cache folder and loads it with ``casadi.nlpsol(name, "ipopt", library)``. The library's name is
+cache folder and loads it with ``casadi.nlpsol(name, plugin, library)``. The library's name is
 a hash of the problem (the serialised MX functions ``(x, p) → (f, g)``), the CasADi version and
 the compiler flags, so an unchanged problem is compiled once per machine and a changed one gets
 a new library. Compilation writes to a temporary name and renames it, so concurrent workers
@@ -46,11 +46,11 @@ def cache_folder() -> Path:
     return base / "casadi"
 
 
-def _key(name: str, nlp: dict, options: dict) -> str:
+def _key(name: str, nlp: dict, options: dict, plugin: str) -> str:
     problem = ca.Function(name, [nlp["x"], nlp["p"]], [nlp["f"], nlp["g"]])
     digest = hashlib.sha256()
     digest.update(problem.serialize().encode())
-    digest.update(repr(sorted(options.items())).encode())
+    digest.update(repr((plugin, sorted(options.items()))).encode())
     digest.update(f"casadi {ca.__version__} flags {COMPILER_FLAGS}".encode())
     return digest.hexdigest()[:20]
 
@@ -71,19 +71,21 @@ def _compile(solver, name: str, library: Path) -> None:
         os.replace(partial, library)
 
 
-def compiled_nlpsol(name: str, nlp: dict, options: dict, *, folder: Path | None = None):
-    """An IPOPT solver of the MX problem ``nlp`` (keys x, p, f, g) with compiled functions.
+def compiled_nlpsol(name: str, nlp: dict, options: dict, *, folder: Path | None = None, plugin: str = "ipopt"):
+    """An NLP solver (IPOPT, or ``plugin``) of the MX problem ``nlp`` (keys x, p, f, g) with
+    compiled functions.
 
     Parameters
     ----------
     name : solver name (a C identifier).
     nlp : ``{"x", "p", "f", "g"}`` MX expressions, per-knot functions mapped, not inlined.
-    options : `casadi.nlpsol` options (IPOPT's included); they are part of the cache key.
+    options : `casadi.nlpsol` options (the solver's included); they are part of the cache key.
     folder : cache folder, default `cache_folder()`.
+    plugin : the `casadi.nlpsol` plugin, ``"ipopt"`` or ``"fatrop"``.
 
     Returns
     -------
-    solver : casadi.Function, the same interface as ``casadi.nlpsol(name, "ipopt", nlp, options)``.
+    solver : casadi.Function, the same interface as ``casadi.nlpsol(name, plugin, nlp, options)``.
     library : Path of the compiled shared library it runs.
 
     Raises
@@ -91,7 +93,7 @@ def compiled_nlpsol(name: str, nlp: dict, options: dict, *, folder: Path | None 
     PlanningError : gcc missing or failing.
     """
     folder = cache_folder() if folder is None else Path(folder)
-    library = folder / f"{name}-{_key(name, nlp, options)}.so"
+    library = folder / f"{name}-{_key(name, nlp, options, plugin)}.so"
     if not library.is_file():
-        _compile(ca.nlpsol(name, "ipopt", nlp, options), name, library)
-    return ca.nlpsol(name, "ipopt", str(library), options), library
+        _compile(ca.nlpsol(name, plugin, nlp, options), name, library)
+    return ca.nlpsol(name, plugin, str(library), options), library

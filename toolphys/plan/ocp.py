@@ -1,4 +1,4 @@
-"""Free-final-time optimal control of a robot holding a tool (paper eqs. 1–6), CasADi + IPOPT.
+"""Free-final-time optimal control of a robot holding a tool (paper eqs. 1–6), CasADi + IPOPT or Fatrop.
 
 Problem, with ``N`` knots, step ``h = T / N``, states ``(q_k, v_k)``, ``k = 0…N``, torques ``u_k``::
 
@@ -42,6 +42,13 @@ inlined, and CasADi interprets it (built in seconds; the exact Hessian, ~30 000 
 knot, dominates the solve); ``compile=True`` writes it in MX around the per-knot functions mapped
 over the knots and runs compiled C (`toolphys.plan.compiled`, cached on disk: the first build of a
 problem takes tens of seconds, later ones a fraction of a second), about 5x faster per solve.
+
+The decision vector and the constraints are ordered stage by stage, as a structure-exploiting
+solver needs them (Fatrop, ``solver="fatrop"``; IPOPT does not care): stage ``k < N`` holds the
+state ``x_k = (q_k, v_k, T, φ)`` and the control ``a_k`` (or ``u_k``), stage ``N`` the state
+only; its rows are first the dynamics ``x_{k+1} − F(x_k, a_k) = 0`` (the symplectic step with
+``v_{k+1}`` substituted, and ``T``, ``φ`` carried unchanged, so every stage sees the final time),
+then its own path constraints. The cost is a sum of stage terms.
 """
 
 from __future__ import annotations
@@ -56,9 +63,13 @@ from toolphys.errors import PlanningError
 from toolphys.plan.ik import IPOPT_QUIET, normal_plane
 from toolphys.plan.interrupt import solve_interruptibly
 
-__all__ = ["OCP", "OCPResult", "TRANSCRIPTIONS", "GOAL_MODES"]
+__all__ = ["OCP", "OCPResult", "TRANSCRIPTIONS", "GOAL_MODES", "SOLVERS"]
 
 TRANSCRIPTIONS = ("inverse", "forward")
+#: NLP solvers: IPOPT (general sparse interior point) and Fatrop (interior point exploiting the
+#: stage structure; Vanroye et al. 2023, "FATROP: A Fast Constrained Optimal Control Problem
+#: Solver for Robot Trajectory Optimization and Control", IROS, doi:10.1109/IROS55552.2023.10342336)
+SOLVERS = ("ipopt", "fatrop")
 
 #: IPOPT's "acceptable" termination, for problems whose dual infeasibility stalls near the
 #: optimum; feasibility is still demanded to 1e-8.
@@ -66,6 +77,16 @@ ACCEPTABLE = {"ipopt.acceptable_tol": 1e-4, "ipopt.acceptable_dual_inf_tol": 0.1
               "ipopt.acceptable_constr_viol_tol": 1e-8, "ipopt.acceptable_iter": 5}
 OK_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 GOAL_MODES = ("two_step", "in_ocp")
+
+
+def _stage_rows(blocks):
+    """Constraint rows of stages side by side: ``blocks`` of ``(expr (r, m), lo, hi)`` over the
+    same ``m`` stages, with bounds broadcast to ``(r, m)``; returns the rows stage after stage (all
+    rows of the first stage, then the second's…), their bounds and the number of rows per stage."""
+    expr = ca.vertcat(*[e for e, _, _ in blocks])
+    lo = np.vstack([np.broadcast_to(np.asarray(b, float), e.shape) for e, b, _ in blocks])
+    hi = np.vstack([np.broadcast_to(np.asarray(b, float), e.shape) for e, _, b in blocks])
+    return ca.vec(expr), lo.ravel(order="F"), hi.ravel(order="F"), int(expr.shape[0])
 
 
 @dataclass
@@ -101,22 +122,26 @@ class OCP:
     T_bounds : (T_min, T_max) (s).
     clearance : height kept above the table by the functional point, the gripper and the tool's
         box before the final knot (m).
-    max_iter : IPOPT iteration limit.
+    max_iter : the solver's iteration limit.
     compile : evaluate compiled C (MX problem, disk cache) instead of interpreted SX.
+    solver : ``"ipopt"`` (default) or ``"fatrop"`` (`SOLVERS`).
 
     Attributes
     ----------
-    solver : the IPOPT ``casadi.Function``.  library : the compiled library it runs (None when
-    interpreted).
+    solver : the NLP solver's ``casadi.Function``.  library : the compiled library it runs (None
+    when interpreted).  stage_constraints : constraint rows per stage besides the dynamics (Fatrop's
+    ``ng``).
     """
 
     def __init__(self, chain, *, knots: int = 40, transcription: str = "inverse", goal_mode: str = "two_step",
                  W_qdot=None, W_u=None, w_T: float = 1.0, T_bounds=(0.05, 4.0), clearance: float = 0.01,
-                 max_iter: int = 300, compile: bool = False):
+                 max_iter: int = 300, compile: bool = False, solver: str = "ipopt"):
         if transcription not in TRANSCRIPTIONS:
             raise PlanningError(f"transcription {transcription!r} is not one of {TRANSCRIPTIONS}")
         if goal_mode not in GOAL_MODES:
             raise PlanningError(f"goal_mode {goal_mode!r} is not one of {GOAL_MODES}")
+        if solver not in SOLVERS:
+            raise PlanningError(f"solver {solver!r} is not one of {SOLVERS}")
         if knots < 2:
             raise PlanningError(f"knots must be at least 2, got {knots}")
         robot = chain.robot
@@ -130,13 +155,14 @@ class OCP:
         self.w_T = float(w_T)
         self.compiled = bool(compile)
 
+        nx, nu = 2 * nv + 2, nv
+        self.nx, self.nu = nx, nu
         S = ca.MX if self.compiled else ca.SX
-        Q = S.sym("Q", nv, N + 1)
-        V = S.sym("V", nv, N + 1)
-        A = S.sym("A", nv, N)  # accelerations (inverse) or torques (forward)
-        T = S.sym("T")
-        phi = S.sym("phi")  # azimuth of the functional normal about v̂ (in-OCP goal only)
-        x = ca.vertcat(ca.vec(Q), ca.vec(V), ca.vec(A), T, phi)
+        Z = S.sym("Z", nx + nu, N)  # stage k < N: (q_k, v_k, T_k, φ_k, a_k)
+        z_N = S.sym("z_N", nx)  # the final stage: (q_N, v_N, T_N, φ_N)
+        x = ca.vertcat(ca.vec(Z), z_N)
+        X = ca.horzcat(Z[:nx, :], z_N)
+        Q, V, Ts, Phi, A = X[:nv, :], X[nv:2 * nv, :], X[2 * nv, :], X[2 * nv + 1, :], Z[nx:, :]
         sizes = {"payload": 10, "functional": 12, "q_goal": nv, "v_goal": nv, "p_goal": 3, "v_hat": 3, "e1": 3,
                  "e2": 3, "speed_scale": 1, "speed_exponent": 1, "cos_d": 1, "sin_d": 1, "centre": 3, "radius": 1, "table": 1, "box": 24}
         p = S.sym("p", sum(sizes.values()))
@@ -146,82 +172,94 @@ class OCP:
         p_goal, v_hat, e1, e2 = par["p_goal"], par["v_hat"], par["e1"], par["e2"]
         cos_d, sin_d, centre, radius, table = par["cos_d"], par["sin_d"], par["centre"], par["radius"], par["table"]
         box = par["box"]
-        h = T / N
+        h = Ts / N  # (1, N+1): every stage carries T, the gap conditions keep it constant
 
         payloads = ca.repmat(payload, 1, N)
         if transcription == "inverse":
             acc, tau = A, chain.rnea.map(N)(Q[:, :N], V[:, :N], A, payloads)
         else:
             acc, tau = chain.aba.map(N)(Q[:, :N], V[:, :N], A, payloads), A
-        g, lbg, ubg = [], [], []
-
-        def add(expr, lo, hi):
-            g.append(ca.vec(expr))
-            n = g[-1].shape[0]
-            lbg.append(np.broadcast_to(lo, (n,)).astype(float))
-            ubg.append(np.broadcast_to(hi, (n,)).astype(float))
-
-        add(Q[:, 1:] - Q[:, :N] - h * V[:, 1:], 0.0, 0.0)
-        add(V[:, 1:] - V[:, :N] - h * acc, 0.0, 0.0)
-        if transcription == "inverse":
-            add(tau, -np.tile(robot.tau_max, N), np.tile(robot.tau_max, N))
+        v_next = V[:, :N] + ca.repmat(h[:N], nv, 1) * acc
+        gap = X[:, 1:] - ca.vertcat(Q[:, :N] + ca.repmat(h[:N], nv, 1) * v_next, v_next, Ts[:N], Phi[:N])
 
         pose = chain.functional_pose.map(N + 1)
         P_f, N_f = pose(Q, ca.repmat(functional, 1, N + 1))
         Z_ee = chain.ee_position.map(N + 1)(Q)[2, :]
         Z_box = chain.box_heights.map(N)(Q[:, 1:], ca.repmat(box, 1, N))
-        inner = slice(1, N)
-        add(P_f[2, inner] - table, clearance, np.inf)
-        add(Z_ee[inner] - table, clearance, np.inf)
-        add(Z_box[:, :N - 1] - table, clearance, np.inf)
-        add(Z_box[:, N - 1] - table, 0.0, np.inf)
-        D = P_f[:, inner] - ca.repmat(centre, 1, N - 1)
-        add(ca.sum1(D * D) - radius**2, 0.0, np.inf)
-        add(Z_ee[N] - table, 0.0, np.inf)
-
+        D = P_f[:, 1:N] - ca.repmat(centre, 1, N - 1)
+        limits = [(tau, -robot.tau_max[:, None], robot.tau_max[:, None])] if transcription == "inverse" else []
+        inner = [(P_f[2, 1:N] - table, clearance, np.inf), (Z_ee[1:N] - table, clearance, np.inf),
+                 (Z_box[:, :N - 1] - table, clearance, np.inf), (ca.sum1(D * D) - radius**2, 0.0, np.inf)]
+        final = [(Z_ee[N] - table, 0.0, np.inf), (Z_box[:, N - 1] - table, 0.0, np.inf)]
         if goal_mode == "two_step":
-            add(Q[:, N] - q_goal, 0.0, 0.0)
-            add(V[:, N] - v_goal, 0.0, 0.0)
+            final += [(Q[:, N] - q_goal, 0.0, 0.0), (V[:, N] - v_goal, 0.0, 0.0)]
         else:
-            add(P_f[:, N] - p_goal, 0.0, 0.0)
             n_N = N_f[:, N]
-            add(ca.vertcat(ca.dot(n_N, e1) - sin_d * ca.cos(phi), ca.dot(n_N, e2) - sin_d * ca.sin(phi)), 0.0, 0.0)
-            add(cos_d * ca.dot(n_N, v_hat), 0.0, np.inf)
             mobility = chain.mobility(Q[:, N], functional, payload, v_hat)
             speed = par["speed_scale"] * mobility ** par["speed_exponent"]
-            add(chain.functional_jacobian(Q[:, N], functional) @ V[:, N] - speed * v_hat, 0.0, 0.0)
+            final += [(P_f[:, N] - p_goal, 0.0, 0.0),
+                      (ca.vertcat(ca.dot(n_N, e1) - sin_d * ca.cos(Phi[N]), ca.dot(n_N, e2) - sin_d * ca.sin(Phi[N])),
+                       0.0, 0.0),
+                      (cos_d * ca.dot(n_N, v_hat), 0.0, np.inf),
+                      (chain.functional_jacobian(Q[:, N], functional) @ V[:, N] - speed * v_hat, 0.0, 0.0)]
+        first = _stage_rows([(gap[:, :1], 0.0, 0.0), *[(e[:, :1], lo, hi) for e, lo, hi in limits]])
+        middle = _stage_rows([(gap[:, 1:], 0.0, 0.0), *[(e[:, 1:], lo, hi) for e, lo, hi in limits], *inner])
+        last = _stage_rows(final)
+        g = ca.vertcat(first[0], middle[0], last[0])
+        self.lbg = np.concatenate([first[1], middle[1], last[1]])
+        self.ubg = np.concatenate([first[2], middle[2], last[2]])
+        self.stage_constraints = [first[3] - nx] + [middle[3] - nx] * (N - 1) + [last[3]]
 
         Wq, Wu = ca.DM(self.W_qdot), ca.DM(self.W_u)
-        C_qdot = h * ca.sum2(ca.sum1(Wq * V[:, 1:] ** 2))
-        C_u = h * ca.sum2(ca.sum1(Wu * tau**2))
-        total = C_qdot + C_u + self.w_T * T
+        C_qdot = ca.sum2(h[1:] * ca.sum1(Wq * V[:, 1:] ** 2))
+        C_u = ca.sum2(h[:N] * ca.sum1(Wu * tau**2))
+        total = C_qdot + C_u + self.w_T * Ts[N]
         self._parts = ca.Function("cost_parts", [x, p], [C_u, C_qdot, tau])
-        nlp = {"x": x, "p": p, "f": total, "g": ca.vertcat(*g)}
-        options = {**IPOPT_QUIET, "ipopt.max_iter": max_iter, "ipopt.tol": 1e-6, "ipopt.mu_strategy": "adaptive",
-                   **ACCEPTABLE}
+        nlp = {"x": x, "p": p, "f": total, "g": g}
+        self.solver_name = solver
+        options = self._solver_options(max_iter)
         if self.compiled:
             from toolphys.plan.compiled import compiled_nlpsol
 
             name = "".join(c if c.isalnum() else "_" for c in f"ocp_{robot.name}_{transcription}_{goal_mode}_{N}")
-            self.solver, self.library = compiled_nlpsol(name, nlp, options)
+            self.solver, self.library = compiled_nlpsol(name, nlp, options, plugin=solver)
         else:
-            self.solver, self.library = ca.nlpsol("ocp", "ipopt", nlp, options), None
-        self.lbg, self.ubg = np.concatenate(lbg), np.concatenate(ubg)
-        self._n = (nv * (N + 1), nv * (N + 1), nv * N)
+            self.solver, self.library = ca.nlpsol("ocp", solver, nlp, options), None
+
+    def _solver_options(self, max_iter: int) -> dict:
+        """IPOPT's options, or Fatrop's with the stage structure (`SOLVERS`)."""
+        if self.solver_name == "ipopt":
+            return {**IPOPT_QUIET, "ipopt.max_iter": max_iter, "ipopt.tol": 1e-6, "ipopt.mu_strategy": "adaptive",
+                    **ACCEPTABLE}
+        N = self.knots
+        return {"print_time": False, "structure_detection": "manual", "N": N, "nx": [self.nx] * (N + 1),
+                "nu": [self.nu] * N + [0], "ng": self.stage_constraints,
+                "fatrop": {"print_level": 0, "max_iter": max_iter, "tol": 1e-6}}
 
     # --- layout -----------------------------------------------------------------------------
 
     def pack(self, q, v, a, T, phi: float = 0.0) -> np.ndarray:
-        """Decision vector from (N+1, nv) ``q``, ``v``, (N, nv) ``a`` (or ``u``), ``T`` and ``φ``."""
-        return np.concatenate([np.asarray(q).ravel(), np.asarray(v).ravel(), np.asarray(a).ravel(), [T, phi]])
+        """Decision vector from (N+1, nv) ``q``, ``v``, (N, nv) ``a`` (or ``u``), ``T`` and ``φ``,
+        stage by stage: ``(q_k, v_k, T, φ, a_k)`` for ``k < N``, then ``(q_N, v_N, T, φ)``."""
+        N = self.knots
+        q, v, a = (np.asarray(y, float) for y in (q, v, a))
+        states = np.hstack([q, v, np.full((N + 1, 1), float(T)), np.full((N + 1, 1), float(phi))])
+        return np.concatenate([np.hstack([states[:N], a.reshape(N, self.nu)]).ravel(), states[N]])
 
     def unpack(self, x: np.ndarray):
-        nq, nvv, na = self._n
-        N, nv = self.knots, self.nv
-        q = x[:nq].reshape(N + 1, nv)
-        v = x[nq:nq + nvv].reshape(N + 1, nv)
-        a = x[nq + nvv:nq + nvv + na].reshape(N, nv)
-        return q, v, a, float(x[-2])
+        """``(q, v, a, T)`` of a decision vector (`pack`'s layout)."""
+        N, nv, nx = self.knots, self.nv, self.nx
+        stages = np.asarray(x[:N * (nx + self.nu)]).reshape(N, nx + self.nu)
+        states = np.vstack([stages[:, :nx], x[N * (nx + self.nu):]])
+        return states[:, :nv], states[:, nv:2 * nv], stages[:, nx:], float(states[-1, 2 * nv])
+
+    def _with_azimuth(self, x: np.ndarray, phi: float) -> np.ndarray:
+        """``x`` with ``φ`` set at every stage."""
+        N, width = self.knots, self.nx + self.nu
+        x = np.array(x, float)
+        x[2 * self.nv + 1:N * width:width] = phi
+        x[-1] = phi
+        return x
 
     def bounds(self, q_start: np.ndarray, phi: tuple = (0.0, 0.0)):
         """Simple bounds: limits on q, v, (u), T, ``phi = (φ_min, φ_max)``; the start state pinned."""
@@ -294,8 +332,8 @@ class OCP:
             raise PlanningError("the two-step goal mode needs q_goal and v_goal from the IK step")
         q_start = self.robot.q0 if q_start is None else q_start
         p = self.parameters(payload, functional, box, goal, q_goal, v_goal, workspace)
-        x0 = np.array(x0, float)
-        x0[-1], phi_range = self._azimuth(x0, functional, goal)
+        phi, phi_range = self._azimuth(x0, functional, goal)
+        x0 = self._with_azimuth(x0, phi)
         lbx, ubx = self.bounds(q_start, phi_range)
         start = time.perf_counter()
         sol = solve_interruptibly(self.solver, x0=np.clip(x0, lbx, ubx), p=p, lbx=lbx, ubx=ubx, lbg=self.lbg,
@@ -307,10 +345,10 @@ class OCP:
         C_u, C_qdot, tau = (np.array(y) for y in self._parts(x, p))
         u = tau.T if self.transcription == "inverse" else a
         status = stats.get("return_status", "unknown")
-        success = status in OK_STATUSES
+        success = status in OK_STATUSES if self.solver_name == "ipopt" else bool(stats.get("success"))
         return OCPResult(
             t=np.linspace(0.0, T, self.knots + 1), q=q, qdot=v, u=np.asarray(u).reshape(self.knots, self.nv), T=T,
             C_u=C_u.item(), C_qdot=C_qdot.item(), total=float(sol["f"]), success=success,
-            status="ok" if success else f"infeasible: IPOPT {status}", solve_time=elapsed,
+            status="ok" if success else f"infeasible: {self.solver_name} {status}", solve_time=elapsed,
             iterations=int(stats.get("iter_count", -1)), x=x,
         )

@@ -160,7 +160,7 @@ class Planner:
 
 def solve(robot, tool, affordance, functional, goal, *, grasp_roll: float = 0.0, goal_mode: str = "two_step",
           knots: int = 40, transcription: str = "inverse", seed: int = 0, planner: Planner | None = None,
-          compile: bool = False) -> Strategy:
+          compile: bool = False, solver: str = "ipopt") -> Strategy:
     """Plan the strategy (affordance, functional, grasp_roll) of ``tool`` for ``goal`` on ``robot``.
 
     Parameters
@@ -170,12 +170,13 @@ def solve(robot, tool, affordance, functional, goal, *, grasp_roll: float = 0.0,
     grasp_roll : rad.  goal_mode : ``"two_step"`` (the paper's) or ``"in_ocp"``.
     knots, transcription : OCP size and ``"inverse"`` / ``"forward"`` dynamics.
     seed : seed of the IK's random restarts.
-    planner : a `Planner` of ``robot`` to reuse (its knots, transcription and compile win).
+    planner : a `Planner` of ``robot`` to reuse (its knots, transcription, compile and solver win).
     compile : solve compiled C instead of interpreted CasADi (`toolphys.plan.compiled`).
+    solver : ``"ipopt"`` or ``"fatrop"`` (`toolphys.plan.ocp.SOLVERS`).
 
     Returns
     -------
     Strategy : with ``status == "ok"`` or the reason it is invalid.
     """
-    planner = planner or Planner(robot, knots=knots, transcription=transcription, compile=compile)
+    planner = planner or Planner(robot, knots=knots, transcription=transcription, compile=compile, solver=solver)
     return planner.solve(tool, affordance, functional, goal, grasp_roll=grasp_roll, goal_mode=goal_mode, seed=seed)

@@ -36,6 +36,9 @@ def configure(parser):
     parser.add_argument("--compile", action=argparse.BooleanOptionalAction, default=True,
                         help="solve compiled C (default; the first run of a problem compiles it, tens of seconds, "
                              "cached in ~/.cache/toolphys or $TOOLPHYS_CACHE) or interpreted CasADi (--no-compile)")
+    parser.add_argument("--solver", choices=("ipopt", "fatrop"), default="ipopt",
+                        help="NLP solver of the optimal control: IPOPT (default) or Fatrop, which exploits the "
+                             "problem's stage structure")
     parser.add_argument("--goal-mode", choices=("in_ocp", "two_step"), default="in_ocp")
     parser.add_argument("--rolls", type=int, default=4, help="grasp rolls tried, evenly spaced over a turn (default 4)")
     parser.add_argument("--affordances", nargs="*", default=None,
@@ -82,14 +85,16 @@ def run(args) -> int:
     out = args.out or Path("runs") / f"plan-{robot.name}-{tool.name}-{time.strftime('%Y%m%d-%H%M%S')}"
     out.mkdir(parents=True, exist_ok=True)
     settings = {"robot": robot.name, "tool": tool.name, "goal": goal.to_dict(), "knots": args.knots,
-                "transcription": args.transcription, "goal_mode": args.goal_mode, "seed": args.seed}
+                "transcription": args.transcription, "goal_mode": args.goal_mode, "seed": args.seed,
+                "solver": args.solver}
     _check_resume(out, settings)
     goal.save(out / "goal.json")
     rolls = tuple(2 * math.pi * k / args.rolls for k in range(args.rolls))
     result = search(robot, tool, goal, out=out / "search", executor=args.executor, workers=args.workers,
                     address=args.address, affordances=args.affordances, functionals=args.functionals, rolls=rolls,
                     goal_mode=args.goal_mode, knots=args.knots, band_backs=not args.one_side,
-                    transcription=args.transcription, seed=args.seed, progress=True, compile=args.compile)
+                    transcription=args.transcription, seed=args.seed, progress=True, compile=args.compile,
+                    solver=args.solver)
     if result.report.skipped:
         print(f"resumed: {result.report.skipped} of {len(result.strategies)} strategies were already solved in "
               f"{out / 'search'}")
@@ -143,7 +148,8 @@ def _baselines(robot, tool, goal, args, out: Path) -> None:
     from toolphys.plan import Planner
     from toolphys.plan.baselines import kinematic_planner, mimic_human
 
-    planner = Planner(robot, knots=args.knots, transcription=args.transcription, compile=args.compile)
+    planner = Planner(robot, knots=args.knots, transcription=args.transcription, compile=args.compile,
+                      solver=args.solver)
     rows = [kinematic_planner(robot, tool, goal.contact_point, knots=args.knots, planner=planner, seed=args.seed)]
     if args.demo:
         from toolphys.assets import load_demo
