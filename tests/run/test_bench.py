@@ -87,15 +87,18 @@ def test_plan(tmp_path, monkeypatch, capsys):
         assert 0 <= f[f"search_{robot}_valid"] <= expected
         table = pl.read_parquet(tmp_path / "out" / f"search-{robot}.parquet")
         assert table.height == expected and table["rank"].to_list() == list(range(expected))
-    for transcription in ("inverse", "forward"):
+    for transcription, solver in (("inverse", ""), ("forward", ""), ("inverse", "_fatrop")):
         for mode in ("two_step", "in_ocp"):
-            key = f"ur5_hammer_{transcription}_{mode}"
+            key = f"ur5_hammer_{transcription}_{mode}{solver}"
             valid, total = (int(v) for v in f[f"{key}_valid"].split("/"))
             assert 0 <= valid <= total == 4  # four part pairs, one roll
-            assert f[f"{key}_median_solve"] is None or f[f"{key}_median_solve"] <= f[f"{key}_median_strategy"]
+            # the last OCP solve is a part of its strategy's wall time
+            assert f[f"{key}_median_solve"] is None or 0 < f[f"{key}_median_solve_share"] <= 1
     for mode in ("two_step", "in_ocp"):
         valid, total = (int(v) for v in f[f"ur5_hammer_inverse_{mode}_energy_valid"].split("/"))
         assert 0 <= valid <= total == 4
+    assert 0 <= f["search_ur5_fatrop_valid"] <= expected
+    assert pl.read_parquet(tmp_path / "out" / "search-ur5-fatrop.parquet").height == expected
 
 
 def test_an_unknown_target_is_refused(capsys):

@@ -5,15 +5,18 @@ Figures (seconds unless named otherwise), all with compiled problems (``compile=
 run of this code (its test) on interpreted problems, ``compiled`` false: compiling the problems
 of four robots takes minutes to tens of minutes on a cold cache:
 
-* ``ur5_hammer_<transcription>_<goal_mode>_median_solve`` — median IPOPT wall time of the OCP
+* ``ur5_hammer_<transcription>_<goal_mode>_median_solve`` — median wall time of the (last) OCP solve
   per strategy, UR5 + hammer at 40 knots (12 with ``--quick``), 2 m/s straight down, over 16
-  strategies (4 with ``--quick``: one roll); ``…_median_strategy`` — the whole `Planner.solve` (IK, the OCP, and for ``in_ocp``
+  strategies (4 with ``--quick``: one roll); ``…_median_solve_share`` — the median share of that
+  solve in its strategy's wall time; ``…_median_strategy`` — the whole `Planner.solve` (IK, the OCP, and for ``in_ocp``
   the two-step warm start), wall time; ``…_median_strategy_cpu`` — the same in CPU seconds of
   this process (what the figure would be on an idle machine: the wall time also counts the other
   processes sharing the cores); ``…_median_strategy_valid`` (and ``…_valid_cpu``) — the same over
   the valid strategies only (an invalid one mostly measures the IK's restarts before it gives up);
   ``…_build`` — building the problems (compiling them when they are not in the disk cache yet);
   ``…_valid`` — how many strategies were valid.
+* ``ur5_hammer_inverse_<goal_mode>_fatrop_…`` — the same figures with Fatrop as the NLP solver
+  instead of IPOPT (`toolphys.plan.ocp.SOLVERS`), on the same problems.
 * ``ur5_hammer_inverse_<goal_mode>_energy_…`` — the same figures for a goal on kinetic energy
   (:data:`ENERGY_GOAL`, J, straight down; `toolphys.goal`), whose speed follows from the chain's
   effective mass: the learned goal's cost against the velocity goal's above.
@@ -21,10 +24,12 @@ of four robots takes minutes to tens of minutes on a cold cache:
   on the interpreted problem, for comparison.
 * ``search_<robot>_seconds`` / ``…_strategies`` / ``…_valid`` — the whole hammer search for
   each robot, 2 m/s straight down (every part pair, 4 rolls; ``--quick``: 2 grasp parts (and
-  their other sides) × the face, 1 roll, 12 knots), serial, compiled.
+  their other sides) × the face, 1 roll, 12 knots), serial, compiled; ``search_ur5_fatrop_…``
+  the UR5's with Fatrop.
 * ``load_average`` — the machine's 1-minute load when the benchmark ended (cores: ``cores``).
 
-Target: at most 0.150 s median per strategy with the inverse-dynamics transcription.
+Targets (issue #22): at most 0.020 s median per strategy (UR5 + hammer, 40 knots, a built
+`Planner`); the whole UR5 hammer search under 20 s on two workers.
 """
 
 from __future__ import annotations
@@ -53,7 +58,7 @@ def _goal(robot, energy: float | None = None):
 
 def _strategies(planner, tool, goal, combos, rolls, mode) -> dict:
     """Median solve / strategy times of every (combination, roll)."""
-    solve_times, walls, cpus, ok = [], [], [], []
+    solve_times, shares, walls, cpus, ok = [], [], [], [], []
     for aff, fun in combos:
         for roll in rolls:
             start, cpu = time.perf_counter(), time.process_time()
@@ -62,6 +67,7 @@ def _strategies(planner, tool, goal, combos, rolls, mode) -> dict:
             cpus.append(time.process_time() - cpu)
             if "solve_time" in s.meta:
                 solve_times.append(s.meta["solve_time"])
+                shares.append(s.meta["solve_time"] / walls[-1])
             ok.append(s.ok)
 
     def median(values, mask=None):
@@ -70,6 +76,7 @@ def _strategies(planner, tool, goal, combos, rolls, mode) -> dict:
 
     return {
         "median_solve": median(solve_times),
+        "median_solve_share": median(shares),
         "median_strategy": median(walls),
         "median_strategy_cpu": median(cpus),
         "median_strategy_valid": median(walls, ok),
@@ -95,17 +102,17 @@ def run(quick: bool, out: Path) -> dict:
     figures: dict = {"knots": knots, "cores": os.cpu_count(), "compiled": compiled}
     ur5 = load_robot("ur5")
     goal = _goal(ur5)
-    for transcription in ("inverse", "forward"):
+    for transcription, solver in (("inverse", "ipopt"), ("forward", "ipopt"), ("inverse", "fatrop")):
         start = time.perf_counter()
-        planner = Planner(ur5, knots=knots, transcription=transcription, compile=compiled)
+        planner = Planner(ur5, knots=knots, transcription=transcription, compile=compiled, solver=solver)
         for mode in ("two_step", "in_ocp"):
             planner.ocp("two_step")
             planner.ocp(mode)
-            key = f"ur5_hammer_{transcription}_{mode}"
+            key = f"ur5_hammer_{transcription}_{mode}" + ("_fatrop" if solver == "fatrop" else "")
             figures[f"{key}_build"] = round(time.perf_counter() - start, 3)
             for name, value in _strategies(planner, tool, goal, combos, rolls, mode).items():
                 figures[f"{key}_{name}"] = value
-            if transcription == "inverse":
+            if transcription == "inverse" and solver == "ipopt":
                 for name, value in _strategies(planner, tool, _goal(ur5, ENERGY_GOAL), combos, rolls, mode).items():
                     figures[f"{key}_energy_{name}"] = value
             start = time.perf_counter()
@@ -114,14 +121,19 @@ def run(quick: bool, out: Path) -> dict:
         for name, value in _strategies(interpreted, tool, goal, combos, rolls, "two_step").items():
             if name.startswith("median_strategy"):
                 figures[f"ur5_hammer_inverse_two_step_interpreted_{name}"] = value
+    kwargs = {"affordances": parts[:2], "functionals": [tool.human_strike], "rolls": rolls} if quick else {}
     for name in ("ur5", "baxter_right", "human_arm", "panda"):
         robot = load_robot(name)
-        kwargs = {"affordances": parts[:2], "functionals": [tool.human_strike], "rolls": rolls} if quick else {}
         start = time.perf_counter()
         result = search(robot, tool, _goal(robot), knots=knots, compile=compiled, **kwargs)
         figures[f"search_{name}_seconds"] = round(time.perf_counter() - start, 2)
         figures[f"search_{name}_strategies"] = result.table.height
         figures[f"search_{name}_valid"] = result.table.filter(pl.col("status") == "ok").height
         result.table.write_parquet(out / f"search-{name}.parquet")
+    start = time.perf_counter()
+    result = search(ur5, tool, goal, knots=knots, compile=compiled, solver="fatrop", **kwargs)
+    figures["search_ur5_fatrop_seconds"] = round(time.perf_counter() - start, 2)
+    figures["search_ur5_fatrop_valid"] = result.table.filter(pl.col("status") == "ok").height
+    result.table.write_parquet(out / "search-ur5-fatrop.parquet")
     figures["load_average"] = round(os.getloadavg()[0], 2)
     return figures

@@ -77,6 +77,10 @@ ACCEPTABLE = {"ipopt.acceptable_tol": 1e-4, "ipopt.acceptable_dual_inf_tol": 0.1
               "ipopt.acceptable_constr_viol_tol": 1e-8, "ipopt.acceptable_iter": 5}
 OK_STATUSES = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 GOAL_MODES = ("two_step", "in_ocp")
+#: Fatrop's initial barrier parameter. Its default (0.1) pushes a good guess far into the interior;
+#: on the UR5 hammer strategies (20 knots, in-OCP, 16 grasps) 1e-3 needs a median of 14 iterations
+#: against 23, with every strategy solved; 1e-4 and 1e-5 fail some (measured 2026-12-24).
+FATROP_MU_INIT = 1e-3
 
 
 def _stage_rows(blocks):
@@ -234,7 +238,7 @@ class OCP:
         N = self.knots
         return {"print_time": False, "structure_detection": "manual", "N": N, "nx": [self.nx] * (N + 1),
                 "nu": [self.nu] * N + [0], "ng": self.stage_constraints,
-                "fatrop": {"print_level": 0, "max_iter": max_iter, "tol": 1e-6}}
+                "fatrop": {"print_level": 0, "max_iter": max_iter, "tol": 1e-6, "mu_init": FATROP_MU_INIT}}
 
     # --- layout -----------------------------------------------------------------------------
 
