@@ -44,12 +44,14 @@ def test_missing_compiler_is_a_planning_error(tmp_path, monkeypatch):
         compiled_nlpsol("toy", _rosenbrock(1.0), QUIET, folder=tmp_path / "cache")
 
 
-def test_compiled_ocp_plans_the_same_strategy(hammer):
+@pytest.mark.parametrize("evaluation", [{"compile": True}, {"inline": False}])
+def test_compiled_or_mapped_ocp_plans_the_same_strategy(hammer, evaluation):
+    """Compiled C and the interpreted mapped MX problem evaluate the inlined SX problem's functions."""
     ur5 = load_robot("ur5")
     goal = GoalSpec(ur5.workspace.target_position + [0.0, 0.0, 0.03], [0.0, 0.0, -1.5], 0.0)
-    plans = {c: Planner(ur5, knots=6, compile=c).solve(hammer, "handle_side", "face", goal, grasp_roll=np.pi / 2)
-             for c in (False, True)}
-    assert plans[True].ok and plans[False].ok
-    assert plans[True].cost["total"] == pytest.approx(plans[False].cost["total"], rel=1e-8)
+    plans = [Planner(ur5, knots=6, **options).solve(hammer, "handle_side", "face", goal, grasp_roll=np.pi / 2)
+             for options in ({}, evaluation)]
+    assert plans[0].ok and plans[1].ok
+    assert plans[1].cost["total"] == pytest.approx(plans[0].cost["total"], rel=1e-8)
     for key in ("q", "qdot", "u"):
-        np.testing.assert_allclose(plans[True].trajectory[key], plans[False].trajectory[key], atol=1e-6)
+        np.testing.assert_allclose(plans[1].trajectory[key], plans[0].trajectory[key], atol=1e-6)

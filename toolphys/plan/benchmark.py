@@ -26,10 +26,14 @@ of four robots takes minutes to tens of minutes on a cold cache:
   each robot, 2 m/s straight down (every part pair, 4 rolls; ``--quick``: 2 grasp parts (and
   their other sides) × the face, 1 roll, 12 knots), serial, compiled; ``search_ur5_fatrop_…``
   the UR5's with Fatrop.
+* ``single_solve_<goal_mode>_seconds`` (and ``…_status``) — one `toolphys.plan.solve` call as a
+  new user makes it (interpreted, its problems built in the call), UR5 + hammer, grasped by part
+  0 and striking with the person's part.
 * ``load_average`` — the machine's 1-minute load when the benchmark ended (cores: ``cores``).
 
 Targets (issue #22): at most 0.020 s median per strategy (UR5 + hammer, 40 knots, a built
-`Planner`); the whole UR5 hammer search under 20 s on two workers.
+`Planner`); the whole UR5 hammer search under 20 s on two workers; a single `solve` call at
+most 1 s.
 """
 
 from __future__ import annotations
@@ -89,7 +93,7 @@ def run(quick: bool, out: Path) -> dict:
     import polars as pl
 
     from toolphys.assets import load_robot, load_tool
-    from toolphys.plan.planner import Planner
+    from toolphys.plan.planner import Planner, solve
     from toolphys.plan.strategy_search import search
 
     knots = 12 if quick else 40
@@ -116,6 +120,11 @@ def run(quick: bool, out: Path) -> dict:
                 for name, value in _strategies(planner, tool, _goal(ur5, ENERGY_GOAL), combos, rolls, mode).items():
                     figures[f"{key}_energy_{name}"] = value
             start = time.perf_counter()
+    for mode in ("two_step", "in_ocp"):  # a new user's one call, its problems built from nothing
+        start = time.perf_counter()
+        single = solve(ur5, tool, parts[0], tool.human_strike, goal, goal_mode=mode, knots=knots)
+        figures[f"single_solve_{mode}_seconds"] = round(time.perf_counter() - start, 3)
+        figures[f"single_solve_{mode}_status"] = single.status
     if compiled:  # the interpreted problem beside the compiled one (a quick run has only it)
         interpreted = Planner(ur5, knots=knots, transcription="inverse")
         for name, value in _strategies(interpreted, tool, goal, combos, rolls, "two_step").items():

@@ -37,11 +37,17 @@ One `OCP` is built per (robot, knots, transcription, goal mode): the tool's iner
 functional frame, the start state and the goal are NLP parameters, so solving another grasp or
 goal reuses the compiled problem, warm-started from a guess or an earlier solution.
 
-Two evaluations of the same problem: ``compile=False`` writes it in SX, every per-knot function
-inlined, and CasADi interprets it (built in seconds; the exact Hessian, ~30 000 instructions per
-knot, dominates the solve); ``compile=True`` writes it in MX around the per-knot functions mapped
-over the knots and runs compiled C (`toolphys.plan.compiled`, cached on disk: the first build of a
-problem takes tens of seconds, later ones a fraction of a second), about 5x faster per solve.
+Three evaluations of the same problem:
+
+* ``compile=False`` (default): SX, every per-knot function inlined, interpreted by CasADi's
+  virtual machine: built in about 1.5 s (UR5, 40 knots; the exact Hessian, ~30 000 instructions
+  per knot, dominates the solve);
+* ``compile=False, inline=False``: MX around the per-knot functions mapped over the knots,
+  interpreted: built in about 0.2 s, each solve 2–3x slower than inlined, so the quickest way to
+  one strategy (`toolphys.plan.planner.solve` builds its problem so);
+* ``compile=True``: the MX problem as compiled C (`toolphys.plan.compiled`, cached on disk: the
+  first build of a problem takes tens of seconds, later ones a fraction of a second), about 5x
+  faster per solve than inlined.
 
 The decision vector and the constraints are ordered stage by stage, as a structure-exploiting
 solver needs them (Fatrop, ``solver="fatrop"``; IPOPT does not care): stage ``k < N`` holds the
@@ -128,6 +134,8 @@ class OCP:
         box before the final knot (m).
     max_iter : the solver's iteration limit.
     compile : evaluate compiled C (MX problem, disk cache) instead of interpreted SX.
+    inline : with ``compile=False``, inline the per-knot functions in SX (slower build, faster
+        solves; default) or interpret the mapped MX problem (quick build, slower solves).
     solver : ``"ipopt"`` (default) or ``"fatrop"`` (`SOLVERS`).
 
     Attributes
@@ -139,7 +147,7 @@ class OCP:
 
     def __init__(self, chain, *, knots: int = 40, transcription: str = "inverse", goal_mode: str = "two_step",
                  W_qdot=None, W_u=None, w_T: float = 1.0, T_bounds=(0.05, 4.0), clearance: float = 0.01,
-                 max_iter: int = 300, compile: bool = False, solver: str = "ipopt"):
+                 max_iter: int = 300, compile: bool = False, inline: bool = True, solver: str = "ipopt"):
         if transcription not in TRANSCRIPTIONS:
             raise PlanningError(f"transcription {transcription!r} is not one of {TRANSCRIPTIONS}")
         if goal_mode not in GOAL_MODES:
@@ -161,7 +169,7 @@ class OCP:
 
         nx, nu = 2 * nv + 2, nv
         self.nx, self.nu = nx, nu
-        S = ca.MX if self.compiled else ca.SX
+        S = ca.SX if inline and not self.compiled else ca.MX
         Z = S.sym("Z", nx + nu, N)  # stage k < N: (q_k, v_k, T_k, φ_k, a_k)
         z_N = S.sym("z_N", nx)  # the final stage: (q_N, v_N, T_N, φ_N)
         x = ca.vertcat(ca.vec(Z), z_N)

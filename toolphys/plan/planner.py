@@ -171,12 +171,15 @@ def solve(robot, tool, affordance, functional, goal, *, grasp_roll: float = 0.0,
     knots, transcription : OCP size and ``"inverse"`` / ``"forward"`` dynamics.
     seed : seed of the IK's random restarts.
     planner : a `Planner` of ``robot`` to reuse (its knots, transcription, compile and solver win).
-    compile : solve compiled C instead of interpreted CasADi (`toolphys.plan.compiled`).
+    compile : solve compiled C instead of interpreted CasADi (`toolphys.plan.compiled`); without
+        it the one problem is built in MX, quick to build (``inline=False``, `toolphys.plan.ocp`):
+        to plan many strategies, build a `Planner` once instead.
     solver : ``"ipopt"`` or ``"fatrop"`` (`toolphys.plan.ocp.SOLVERS`).
 
     Returns
     -------
     Strategy : with ``status == "ok"`` or the reason it is invalid.
     """
-    planner = planner or Planner(robot, knots=knots, transcription=transcription, compile=compile, solver=solver)
+    planner = planner or Planner(robot, knots=knots, transcription=transcription, compile=compile, solver=solver,
+                                 inline=False)
     return planner.solve(tool, affordance, functional, goal, grasp_roll=grasp_roll, goal_mode=goal_mode, seed=seed)

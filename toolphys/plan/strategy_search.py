@@ -119,8 +119,8 @@ class SearchProblem:
 
     def description(self) -> dict:
         """The problem as JSON values: robot and tool names, goal, planner settings (but
-        ``compile``, which changes how the NLP is evaluated, not its solution)."""
-        options = {k: v for k, v in self.ocp_options.items() if k != "compile"}
+        ``compile`` and ``inline``, which change how the NLP is evaluated, not its solution)."""
+        options = {k: v for k, v in self.ocp_options.items() if k not in ("compile", "inline")}
         return {"robot": self.robot.name, "tool": self.tool.name, "goal": self.goal.to_dict(),
                 "goal_mode": self.goal_mode, "knots": int(self.knots), "transcription": self.transcription,
                 "seed": int(self.seed), "ocp_options": options}
