@@ -30,6 +30,9 @@ def test_cosim(tmp_path, monkeypatch, capsys):
     assert (f["target"], f["steps"]) == ("walnut_coarse", 60)
     assert math.isclose(f["ratio"], f["cosimulated_wall_s"] / f["replayed_wall_s"], rel_tol=0.01)
     assert isinstance(f["cosimulated_effect"], str) and isinstance(f["replayed_effect"], str)
+    n = {label: f[f"{label}_newton_iterations"] for label in ("cosimulated", "replayed")}
+    assert min(n.values()) > 0
+    assert math.isclose(f["ratio_per_newton_iteration"], f["ratio"] * n["replayed"] / n["cosimulated"], rel_tol=0.01)
     assert 0.0 <= f["swing_strike_point_error_mm"] and 0.0 <= f["swing_strike_velocity_error_pct"]
 
 

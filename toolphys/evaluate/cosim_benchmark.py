@@ -4,7 +4,10 @@ The strategy is the UR5 holding the hammer by its handle (``p2``) and striking w
 (``p6``) straight down at 2.5 m/s onto the walnut, planned once; it is then executed twice on the
 same target, with the arm co-simulated (`toolphys.evaluate.cosimulation`) and replayed through
 the task's grip (``robot_in_loop=False``). Reported: both wall times and their ratio (issue #20's
-target ≤ 1.2), the effects, and the arm's strike-point and strike-velocity errors on the free-space swing alone.
+target ≤ 1.2), the effects, each trial's Newton iterations and the ratio of the wall time per
+Newton iteration (the arm's own cost: a co-simulated strike is a different physical event, with
+the arm's inertia behind the tool, and may need more iterations to resolve), and the arm's
+strike-point and strike-velocity errors on the free-space swing alone.
 """
 
 from __future__ import annotations
@@ -40,7 +43,11 @@ def run(quick: bool, out: Path) -> dict:
         trial = execute(strategy, "walnut", target=target, steps=steps, robot_in_loop=in_loop)
         figures[f"{label}_wall_s"] = round(time.perf_counter() - start, 2)
         figures[f"{label}_effect"] = trial.effect or trial.error
+        figures[f"{label}_newton_iterations"] = int(trial.trace.table["newton_iterations"].sum())
     figures["ratio"] = round(figures["cosimulated_wall_s"] / figures["replayed_wall_s"], 3)
+    per_iteration = [figures[f"{label}_wall_s"] / max(figures[f"{label}_newton_iterations"], 1)
+                     for label in ("cosimulated", "replayed")]
+    figures["ratio_per_newton_iteration"] = round(per_iteration[0] / per_iteration[1], 3)
     vkc = strategy_vkc(strategy)
     reference = joint_reference(strategy, vkc)
     arm = ArmDynamics(vkc.model, vkc.joint, vkc.joint_T_tool, reference.q[0], reference.qdot[0])
