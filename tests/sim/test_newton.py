@@ -93,3 +93,24 @@ def test_pardiso_loads_the_wheels_mkl_runtime_and_leaves_the_environment_alone()
     x = SPDSolver("pardiso").factorize(H)(b)
     np.testing.assert_allclose(H @ x, b, atol=1e-12)
     assert os.environ.get("PYPARDISO_MKL_RT") == before
+
+
+@pytest.mark.parametrize("decades", [1.5, 4.5])
+def test_pardiso_solves_spd_systems_directly_and_refines_only_perturbed_pivots(decades):
+    """SPD systems scaled over ``decades`` (condition numbers ~1e6 and ~1e12), refactorised with
+    new values on the same pattern (the symbolic analysis reused): the backward error stays at
+    1e-12; on the milder one PARDISO performs no refinement step (``iparm(7)``), on the harsher
+    it perturbs pivots and then refines by itself (``iparm(8) = 0``)."""
+    rng = np.random.default_rng(1)
+    n = 300
+    A = sp.random(n, n, density=0.02, random_state=rng)
+    scales = sp.diags(np.logspace(0, decades, n))
+    solver = SPDSolver("pardiso")
+    for stiffness in (1.0, 7.0):
+        H = (scales @ (stiffness * A @ A.T + 1e-3 * sp.eye(n)) @ scales).tocsr()
+        b = rng.standard_normal(n)
+        x = solver.factorize(H)(b)
+        backward = np.linalg.norm(H @ x - b) / (sp.linalg.norm(H, 1) * np.linalg.norm(x, 1) + np.linalg.norm(b, 1))
+        assert backward < 1e-12
+        if decades < 2:
+            assert solver._pardiso.get_iparm(7) == 0

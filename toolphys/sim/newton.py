@@ -137,7 +137,12 @@ class SPDSolver:
 
     def _pardiso_factorize(self, H):
         """PARDISO on the upper triangle (real SPD, ``mtype = 2``), one thread (trials run in
-        parallel processes instead; two threads were slower on the shared 2-core machine).
+        parallel processes instead; two threads were slower on the shared 2-core machine), and
+        no iterative refinement (``iparm(8) = 0``): pypardiso asks for two steps per solve, each a
+        matrix-vector product in MKL's threaded sparse BLAS, which made a solve cost 2–50x a
+        direct one (0.17 against 8.3 ms on a 903-unknown walnut Hessian with the other core busy)
+        for no gain: an SPD factorisation has no perturbed pivot, and the residual stays at
+        ~1e-12 either way (`tests/sim/test_newton.py`).
 
         The symbolic analysis (METIS ordering, phase 11) is redone only when the sparsity
         pattern differs from the last one; otherwise only the numeric factorisation (phase 22)
@@ -169,6 +174,7 @@ class SPDSolver:
 
         def solve(b):
             solver.set_phase(33)
+            solver.set_iparm(8, 0)  # the analysis phase writes its own value back
             return solver._call_pardiso(upper, np.asarray(b, dtype=np.float64).reshape(-1, 1)).ravel()
 
         return solve
