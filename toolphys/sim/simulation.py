@@ -334,10 +334,14 @@ class Simulation:
             block = self.n_target_dof + np.arange(12)
             rows.append(np.repeat(block, 12))
             cols.append(np.tile(block, 12))
-            # target–tool coupling (contact), dense so that contact triplets always find a slot
-            target = np.arange(self.n_target_dof)
-            rows += [np.repeat(target, 12), np.tile(block, self.n_target_dof)]
-            cols += [np.tile(block, self.n_target_dof), np.repeat(target, 12)]
+            # target–tool coupling (contact): every surface DOF, so that contact triplets always
+            # find a slot and the pattern stays fixed while contacts change (interior DOFs, which
+            # no contact reaches, stay out: they doubled the factorisation's cost); a pair that
+            # still misses a slot grows the pattern (`grow_pattern`)
+            surface = np.unique(self.target.surface)
+            target = (3 * surface[:, None] + np.arange(3)).ravel()
+            rows += [np.repeat(target, 12), np.tile(block, target.size)]
+            cols += [np.tile(block, target.size), np.repeat(target, 12)]
         sizes = np.cumsum([0] + [r.size for r in rows[:3]])
         indptr, indices, slot = csr_pattern(np.concatenate(rows), np.concatenate(cols), self.n_dof)
         return self._pattern_dict(
