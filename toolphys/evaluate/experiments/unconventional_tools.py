@@ -113,6 +113,7 @@ def draw_unconventional_tools(result: UnconventionalTools, path, reference: str 
     import numpy as np
     import polars as pl
     from matplotlib.figure import Figure
+    from matplotlib.ticker import NullFormatter
 
     from toolphys.figure_file import save_figure
 
@@ -126,12 +127,18 @@ def draw_unconventional_tools(result: UnconventionalTools, path, reference: str 
         for m, v, t in zip(mass, speed, rows["tool"], strict=True):
             ax.annotate(t, (m, v), textcoords="offset points", xytext=(4, 3), fontsize=7)
         goal = result.goals.get(robot)
+        needed = []
         if goal is not None and len(mass):
             grid = np.geomspace(0.5 * mass.min(), 2.0 * mass.max(), 100)
-            ax.plot(grid, [goal.speed_at(m) for m in grid], color="#DB4437", lw=1.5,
-                    label=f"goal: {goal.quantity} = {goal.value:.3g} {goal.unit}")
+            needed = [goal.speed_at(m) for m in grid]
+            ax.plot(grid, needed, color="#DB4437", lw=1.5, label=f"goal: {goal.quantity} = {goal.value:.3g} {goal.unit}")
             ax.legend(fontsize=7)
         ax.set_xscale("log")
+        ax.xaxis.set_minor_formatter(NullFormatter())
+        # from zero: under a velocity goal every object strikes at the same speed, to the solver's
+        # tolerance, which an autoscaled axis would magnify
+        ax.set_ylim(0.0, 1.1 * max([*speed, *needed, 1e-3]))
+        ax.ticklabel_format(axis="y", useOffset=False)
         ax.set_xlabel("effective mass behind the striking part (kg)")
         ax.set_ylabel("strike speed (m/s)")
         ax.set_title(f"{robot}: the speed each object needs", fontsize=9)
