@@ -100,7 +100,7 @@ def test_plan(tmp_path, monkeypatch, capsys):
     for mode in ("two_step", "in_ocp"):
         valid, total = (int(v) for v in f[f"ur5_hammer_inverse_{mode}_energy_valid"].split("/"))
         assert 0 <= valid <= total == 4
-    assert 0 <= f["search_ur5_fatrop_valid"] <= expected
+    assert 0 <= f["search_ur5_fatrop_valid"] <= expected and f["search_ur5_fatrop_two_workers_seconds"] > 0
     assert all(f[f"single_solve_{mode}_seconds"] > 0 for mode in ("two_step", "in_ocp"))
     assert pl.read_parquet(tmp_path / "out" / "search-ur5-fatrop.parquet").height == expected
 

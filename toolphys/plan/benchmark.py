@@ -24,8 +24,9 @@ of four robots takes minutes to tens of minutes on a cold cache:
   on the interpreted problem, for comparison.
 * ``search_<robot>_seconds`` / ``…_strategies`` / ``…_valid`` — the whole hammer search for
   each robot, 2 m/s straight down (every part pair, 4 rolls; ``--quick``: 2 grasp parts (and
-  their other sides) × the face, 1 roll, 12 knots), serial, compiled; ``search_ur5_fatrop_…``
-  the UR5's with Fatrop.
+  their other sides) × the face, 1 roll, 12 knots), serial, compiled;
+  ``search_ur5_fatrop_two_workers_seconds`` (and ``…_valid``) the UR5's with Fatrop on a local
+  pool of two workers, as the target asks.
 * ``single_solve_<goal_mode>_seconds`` (and ``…_status``) — one `toolphys.plan.solve` call as a
   new user makes it (interpreted, its problems built in the call), UR5 + hammer, grasped by part
   0 and striking with the person's part.
@@ -140,8 +141,9 @@ def run(quick: bool, out: Path) -> dict:
         figures[f"search_{name}_valid"] = result.table.filter(pl.col("status") == "ok").height
         result.table.write_parquet(out / f"search-{name}.parquet")
     start = time.perf_counter()
-    result = search(ur5, tool, goal, knots=knots, compile=compiled, solver="fatrop", **kwargs)
-    figures["search_ur5_fatrop_seconds"] = round(time.perf_counter() - start, 2)
+    result = search(ur5, tool, goal, knots=knots, compile=compiled, solver="fatrop", executor="local", workers=2,
+                    **kwargs)
+    figures["search_ur5_fatrop_two_workers_seconds"] = round(time.perf_counter() - start, 2)
     figures["search_ur5_fatrop_valid"] = result.table.filter(pl.col("status") == "ok").height
     result.table.write_parquet(out / "search-ur5-fatrop.parquet")
     figures["load_average"] = round(os.getloadavg()[0], 2)
