@@ -1,3 +1,5 @@
+import dataclasses
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -104,6 +106,11 @@ def test_mimic_tracks_a_demonstration_within_limits(ur5, hammer, planner, goal):
     tr = s.trajectory
     assert not limit_violations(ur5, tr["q"], tr["qdot"], tr["u"])
     assert s.cost["T"] >= 0.5 - 1e-9
+    # the same path over a table raised 5 cm above its lowest box corner: infeasible, saying by how much
+    lowest = min(float(np.min(np.array(planner.chain.box_heights(q, s.vkc.box_values())))) for q in tr["q"])
+    raised = dataclasses.replace(ur5, workspace=dataclasses.replace(ur5.workspace, table_height=lowest + 0.05))
+    blocked = mimic_human(raised, hammer, demo, knots=KNOTS, planner=planner)
+    assert blocked.status == "infeasible: the mimicked tool path passes 0.050 m below the table (the tool's box)"
 
 
 def test_the_search_grasps_every_handle_band_from_both_sides():

@@ -4,7 +4,9 @@
   ``human_grasp`` / ``human_strike``) and tracks the observed tool pose trajectory by IK up to the
   contact, then the trajectory is *retimed* — slowed by the least factor ``α ≥ 1`` — until it
   respects the robot's speed and torque limits. Its cost uses the planner's formula with the
-  torques from RNEA: ``C_u = Σ h uᵀW_u u``, ``C_q̇ = Σ h q̇ᵀW_q̇ q̇``, plus ``T``.
+  torques from RNEA: ``C_u = Σ h uᵀW_u u``, ``C_q̇ = Σ h q̇ᵀW_q̇ q̇``, plus ``T``. A tracked path
+  on which a corner of the tool's box (`toolphys.plan.tool_box`) passes below the table is
+  infeasible: a person's path moved onto the robot's target may start lower than the table.
 * `kinematic_planner` — the paper's kinematic baseline: the functional part's centre to the
   contact point with its normal along gravity (IK), reached by a straight joint-space line with a
   cubic rest-to-rest time law at the fastest duration the speed and torque limits allow; there is
@@ -180,8 +182,13 @@ def mimic_human(robot, tool, demo, *, goal=None, grasp_roll: float = 0.0, knots:
     q = np.array(qs)
     errors = [np.linalg.norm(np.array(ik.pose(qk, T_tool)[0]).ravel() - pose[:3, 3]) for qk, pose in zip(q, poses, strict=True)]
     tracking = float(max(errors))
-    status = "ok" if tracking <= max_tracking_error else (
-        f"infeasible: the robot tracks the demonstration only to {tracking:.3f} m (limit {max_tracking_error} m)")
+    box = vkc.box_values()
+    clearance = min(float(np.min(np.array(planner.chain.box_heights(qk, box)))) for qk in q) - robot.workspace.table_height
+    status = "ok"
+    if tracking > max_tracking_error:
+        status = f"infeasible: the robot tracks the demonstration only to {tracking:.3f} m (limit {max_tracking_error} m)"
+    elif clearance < 0.0:
+        status = f"infeasible: the mimicked tool path passes {-clearance:.3f} m below the table (the tool's box)"
     return _timed_strategy(robot, tool, vkc, "mimic", q, t - t[0], goal, planner,
                            {"demo": demo.name, "tracking_error": tracking}, status)
 

@@ -319,6 +319,12 @@ class OCP:
         return np.r_[payload, functional, qg, vg, goal.contact_point, goal.direction, e1, e2, scale, exponent,
                      np.cos(goal.d_tool), np.sin(goal.d_tool), centre, radius, ws.table_height, box]
 
+    def _failure(self, status, stats) -> str:
+        """Why the solver stopped without a solution, in words."""
+        if self.solver_name == "ipopt":
+            return f"IPOPT {status}"
+        return f"Fatrop stopped with return flag {status} after {int(stats.get('iter_count', -1))} iterations"
+
     def _azimuth(self, x0, functional, goal) -> tuple[float, tuple]:
         """``φ`` of the guess's final functional normal and the bounds of ``φ`` (fixed unless the
         in-OCP goal has ``sin d_tool ≠ 0``)."""
@@ -361,6 +367,6 @@ class OCP:
         return OCPResult(
             t=np.linspace(0.0, T, self.knots + 1), q=q, qdot=v, u=np.asarray(u).reshape(self.knots, self.nv), T=T,
             C_u=C_u.item(), C_qdot=C_qdot.item(), total=float(sol["f"]), success=success,
-            status="ok" if success else f"infeasible: {self.solver_name} {status}", solve_time=elapsed,
+            status="ok" if success else f"infeasible: {self._failure(status, stats)}", solve_time=elapsed,
             iterations=int(stats.get("iter_count", -1)), x=x,
         )
