@@ -14,3 +14,15 @@ def aba_rollout(vkc, q0, t, u):
         v = v + h * pin.aba(model, data, q, v, u[k])
         q = q + h * v
     return q, v
+
+
+def functional_state(vkc, q, v):
+    """The functional frame's world position, linear velocity and normal (its z axis) at
+    ``(q, v)``, from pinocchio's kinematics and frame Jacobian."""
+    model, data = vkc.model, vkc.model.createData()
+    fid = model.getFrameId(vkc.functional_frame)
+    pin.computeJointJacobians(model, data, q)
+    pin.framesForwardKinematics(model, data, q)
+    J = pin.getFrameJacobian(model, data, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
+    frame = data.oMf[fid]
+    return frame.translation.copy(), J @ v, frame.rotation[:, 2].copy()

@@ -1,10 +1,9 @@
 """Fatrop on the stage-ordered OCP: the same optimum as IPOPT, and a plan the robot can execute."""
 
 import numpy as np
-import pinocchio as pin
 import pytest
 
-from tests.plan.rollout import aba_rollout
+from tests.plan.rollout import aba_rollout, functional_state
 from toolphys.errors import PlanningError
 from toolphys.plan import Planner
 from toolphys.plan.ocp import OCP
@@ -47,14 +46,9 @@ def test_fatrops_in_ocp_optimum_is_one_for_ipopt_too(plans, ur5, goal):
 def test_fatrop_torques_integrated_by_pinocchio_reach_the_goal(plans, ur5, goal):
     s = plans[("fatrop", "in_ocp")]
     tr = s.trajectory
-    q, v = aba_rollout(s.vkc, ur5.q0, tr["t"], tr["u"])
-    data = s.vkc.model.createData()
-    fid = s.vkc.model.getFrameId(s.vkc.functional_frame)
-    pin.computeJointJacobians(s.vkc.model, data, q)
-    pin.framesForwardKinematics(s.vkc.model, data, q)
-    J = pin.getFrameJacobian(s.vkc.model, data, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
-    np.testing.assert_allclose(data.oMf[fid].translation, goal.contact_point, atol=1e-5)
-    np.testing.assert_allclose(J @ v, goal.v_tool, atol=1e-4)
+    position, velocity, _ = functional_state(s.vkc, *aba_rollout(s.vkc, ur5.q0, tr["t"], tr["u"]))
+    np.testing.assert_allclose(position, goal.contact_point, atol=1e-5)
+    np.testing.assert_allclose(velocity, goal.v_tool, atol=1e-4)
 
 
 def test_stage_layout_round_trips(ur5):

@@ -4,7 +4,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from tests.plan.rollout import aba_rollout
+from tests.plan.rollout import aba_rollout, functional_state
 from toolphys.assets.robots import load_robot
 from toolphys.goal import GoalSpec
 from toolphys.plan import Planner, Strategy
@@ -32,16 +32,10 @@ def test_torques_integrated_by_pinocchio_reach_the_goal(solved, ur5, goal, trans
     s = solved[(transcription, mode)]
     assert s.ok, s.status
     tr = s.trajectory
-    q, v = aba_rollout(s.vkc, ur5.q0, tr["t"], tr["u"])
-    data = s.vkc.model.createData()
-    fid = s.vkc.model.getFrameId(s.vkc.functional_frame)
-    pin.computeJointJacobians(s.vkc.model, data, q)
-    pin.framesForwardKinematics(s.vkc.model, data, q)
-    J = pin.getFrameJacobian(s.vkc.model, data, fid, pin.LOCAL_WORLD_ALIGNED)[:3]
+    position, velocity, normal = functional_state(s.vkc, *aba_rollout(s.vkc, ur5.q0, tr["t"], tr["u"]))
     # tolerance: IPOPT's constraint tolerance (1e-8) amplified over the rollout
-    np.testing.assert_allclose(data.oMf[fid].translation, goal.contact_point, atol=1e-5)
-    np.testing.assert_allclose(J @ v, goal.v_tool, atol=1e-4)
-    normal = data.oMf[fid].rotation[:, 2]
+    np.testing.assert_allclose(position, goal.contact_point, atol=1e-5)
+    np.testing.assert_allclose(velocity, goal.v_tool, atol=1e-4)
     assert np.arccos(np.clip(normal @ goal.v_tool / goal.speed, -1, 1)) == pytest.approx(goal.d_tool, abs=2e-3)
 
 
