@@ -1,4 +1,5 @@
 import operator
+import sys
 
 import pytest
 
@@ -66,3 +67,33 @@ def test_dask_local_cluster_matches_serial():
 def test_bad_executor_settings(kwargs, message):
     with pytest.raises(ConfigError, match=message):
         make_executor(**kwargs)
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="prctl(PR_SET_PDEATHSIG) is Linux's")
+def test_a_local_pools_workers_end_when_the_job_is_killed():
+    """A job killed with SIGKILL runs no clean-up; its pool's worker, busy with a 600 s call,
+    still ends instead of running on."""
+    import signal
+    import subprocess
+    import time
+    from pathlib import Path
+
+    job = subprocess.Popen([sys.executable, "-c", (
+        "import os, time\n"
+        "from toolphys.parallel import make_executor\n"
+        "with make_executor('local', workers=1) as ex:\n"
+        "    print(ex.submit(os.getpid).result(), flush=True)\n"
+        "    ex.submit(time.sleep, 600)\n"
+        "    time.sleep(600)\n")], stdout=subprocess.PIPE, text=True)
+    worker = int(job.stdout.readline())
+    job.send_signal(signal.SIGKILL)
+    job.wait(timeout=30)
+
+    def running(pid):
+        stat = Path(f"/proc/{pid}/stat")
+        return stat.exists() and stat.read_text().rsplit(")", 1)[1].split()[0] != "Z"
+
+    deadline = time.monotonic() + 30
+    while running(worker):
+        assert time.monotonic() < deadline, "the worker outlived its killed job"
+        time.sleep(0.05)

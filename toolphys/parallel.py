@@ -18,12 +18,18 @@ backend runs a job.
 from __future__ import annotations
 
 import concurrent.futures as cf
+import ctypes
 import multiprocessing
 import os
+import signal
+import sys
 
 from toolphys.errors import ConfigError
 
-__all__ = ["make_executor", "as_completed", "terminate", "EXECUTORS", "default_workers"]
+#: prctl option: the signal a process receives when its parent dies (linux/prctl.h)
+_PR_SET_PDEATHSIG = 1
+
+__all__ = ["make_executor", "as_completed", "terminate", "die_with_parent", "EXECUTORS", "default_workers"]
 
 EXECUTORS = ("local", "dask", "serial")
 
@@ -106,7 +112,25 @@ def make_executor(kind: str = "local", *, workers: int | None = None, address: s
         return DaskExecutor(address, workers)
     return LocalExecutor(
         max_workers=workers or default_workers(), mp_context=multiprocessing.get_context("spawn"),
+        initializer=die_with_parent,
     )
+
+
+def die_with_parent() -> None:
+    """Worker initializer of the local pool: a worker ends with the process that started it.
+
+    A job killed from outside (SIGTERM, SIGKILL) runs none of its clean-up, and its pool's
+    workers would go on running their trials and writing into its run folder. On Linux the
+    kernel sends the worker SIGTERM when its parent dies (``prctl(PR_SET_PDEATHSIG)``); a parent
+    already gone before the call leaves the worker adopted by another process, so it exits.
+    Elsewhere nothing changes.
+    """
+    if not sys.platform.startswith("linux"):
+        return
+    parent = os.getppid()
+    ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM)
+    if os.getppid() != parent:
+        os._exit(1)
 
 
 class LocalExecutor(cf.ProcessPoolExecutor):
