@@ -50,7 +50,8 @@ Three evaluations of the same problem:
   faster per solve than inlined.
 
 The decision vector and the constraints are ordered stage by stage, as a structure-exploiting
-solver needs them (Fatrop, ``solver="fatrop"``; IPOPT does not care): stage ``k < N`` holds the
+solver needs them (Fatrop, ``solver="fatrop"``; IPOPT solves the same NLP in any order, though
+its iterates, and so now and then which local optimum it reaches, depend on it): stage ``k < N`` holds the
 state ``x_k = (q_k, v_k, T, φ)`` and the control ``a_k`` (or ``u_k``), stage ``N`` the state
 only; its rows are first the dynamics ``x_{k+1} − F(x_k, a_k) = 0`` (the symplectic step with
 ``v_{k+1}`` substituted, and ``T``, ``φ`` carried unchanged, so every stage sees the final time),

@@ -141,8 +141,9 @@ class SPDSolver:
         no iterative refinement (``iparm(8) = 0``): pypardiso asks for two steps per solve, each a
         matrix-vector product in MKL's threaded sparse BLAS, which made a solve cost 2–50x a
         direct one (0.17 against 8.3 ms on a 903-unknown walnut Hessian with the other core busy)
-        for no gain: an SPD factorisation has no perturbed pivot, and the residual stays at
-        ~1e-12 either way (`tests/sim/test_newton.py`).
+        and changed nothing there: no pivot of our Hessians is perturbed, and the residual stays
+        at ~1e-12. Where PARDISO does perturb a pivot (a badly scaled system), it still refines by
+        itself at ``iparm(8) = 0`` (`tests/sim/test_newton.py`).
 
         The symbolic analysis (METIS ordering, phase 11) is redone only when the sparsity
         pattern differs from the last one; otherwise only the numeric factorisation (phase 22)
